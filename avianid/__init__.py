@@ -7,8 +7,6 @@ The public API (what the CLI and the notebooks use) is re-exported here; figures
 meshcat replay live in the leaf package :mod:`avianid.viz`.
 """
 
-from .actuation import Actuation, PassiveJoint
-from .aero import WingAeroParams, aero_support_wrench, aero_wrench_world
 from .analytic import (
                        fig3_cases,
                        fig6_cases,
@@ -17,13 +15,15 @@ from .analytic import (
                        spring_leg_jump,
                        spring_stutter_case,
 )
-from .compliance import joint_compliance_experiment, pd_convergence_study
-from .contact import STIFFNESS_PRESETS_N_PER_M, SpringDamperContact, contact_stiffness
 from .conventions import ALL_WING_JOINTS, LEG_JOINTS, G
+from .dynamics.actuation import Actuation, PassiveJoint
+from .dynamics.aero import WingAeroParams, aero_support_wrench, aero_wrench_world
+from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M, SpringDamperContact, contact_stiffness
+from .dynamics.inverse import Reactions, support_reactions
 from .errors import AvianidError, InputError, MorphologyError, SimulationError, UnknownNameError
-from .ground import GroundResult, run_ground, simulation_options, simulation_windows
-from .inverse import Reactions, support_reactions
-from .io import (
+from .jobs.ground import GroundResult, run_ground, simulation_options, simulation_windows
+from .jobs.perch import PerchResult, run_perch
+from .kinematics.files import (
                        KinematicsFile,
                        KinematicsMetadata,
                        read_kinematics,
@@ -32,7 +32,7 @@ from .io import (
                        write_kinematics,
                        write_mot,
 )
-from .kinematics import (
+from .kinematics.trajectory import (
                        DigitisingWarning,
                        JointMotion,
                        Trajectory,
@@ -42,11 +42,12 @@ from .kinematics import (
                        relative_to_absolute,
                        relative_to_anatomical,
 )
-from .model import BirdModel, build_model, load_bird, load_urdf
-from .modulation import deepen_tmt_drop, modulation_study, scale_tmt_rate, tmt_phases
-from .morphology import Morphology, available_species, load_species
-from .perch import PerchResult, run_perch
-from .simulate import SimulationResult, SimulationSettings, articulated_foot_joints, simulate
+from .kinematics.trials import Trial, bundled_trials, load_trial
+from .kinematics.wing import WingKinematicsParams, wing_motion
+from .model.bird import BirdModel, build_model, load_bird, load_urdf
+from .model.morphology import Morphology, available_species, load_species
+from .model.urdf import ModelVariant
+from .simulate.engine import SimulationResult, SimulationSettings, articulated_foot_joints, simulate
 from .stability import (
                        StabilityMap,
                        StabilityWindows,
@@ -58,9 +59,8 @@ from .stability import (
                        stability_map,
                        stability_windows,
 )
-from .trials import Trial, bundled_trials, load_trial
-from .urdf import ModelVariant
-from .wing import WingKinematicsParams, wing_motion
+from .studies.joint_compliance import joint_compliance_experiment, pd_convergence_study
+from .studies.modulation import deepen_tmt_drop, modulation_study, scale_tmt_rate, tmt_phases
 
 __version__ = "0.1.0"
 

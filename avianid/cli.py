@@ -15,15 +15,15 @@ from .errors import AvianidError
 
 
 def print_json(obj) -> None:
-    from .output import dumps
+    from .jobs.output import dumps
 
     print(dumps(obj))
 
 
 # ---- info / build-urdf ------------------------------------------------------------------
 def _cmd_info(args) -> int:
-    from .model import load_bird
-    from .morphology import load_species
+    from .model.bird import load_bird
+    from .model.morphology import load_species
 
     morph = load_species(args.species)
     perch = load_bird(morph, "perch")
@@ -72,8 +72,8 @@ def _cmd_info(args) -> int:
 
 
 def _cmd_build_urdf(args) -> int:
-    from .morphology import available_species
-    from .urdf import URDF_DIR, write_urdfs
+    from .model.morphology import available_species
+    from .model.urdf import URDF_DIR, write_urdfs
 
     names = args.species or available_species()
     for p in write_urdfs(names, args.out or URDF_DIR):
@@ -94,7 +94,7 @@ def _cmd_stability_map(args) -> int:
 
     smap = stability.stability_map(args.y_ratio, args.torque_ratio, args.angles)
     if args.out:
-        from .output import staged_output, write_csv, write_json
+        from .jobs.output import staged_output, write_csv, write_json
 
         with staged_output(args.out) as stage:
             write_csv(stage / "stability_map.csv",
@@ -123,7 +123,7 @@ def _cmd_stability_map(args) -> int:
 def _cmd_kinematics(args) -> int:
     import numpy as np
 
-    from .io import read_kinematics, write_mot
+    from .kinematics.files import read_kinematics, write_mot
 
     kf = read_kinematics(args.file)
     motion = kf.motion(cutoff_hz=args.cutoff_hz)
@@ -155,8 +155,8 @@ def _cmd_kinematics(args) -> int:
 
 
 def _cmd_landmarks(args) -> int:
-    from .io import KinematicsFile, KinematicsMetadata, read_landmarks, write_kinematics
-    from .kinematics import landmarks_to_angles
+    from .kinematics.files import KinematicsFile, KinematicsMetadata, read_landmarks, write_kinematics
+    from .kinematics.trajectory import landmarks_to_angles
 
     lm = read_landmarks(args.file, fps=args.fps, facing=args.facing, y_axis=args.y_axis)
     ang = landmarks_to_angles(lm, max_length_variation=args.max_length_variation)
@@ -173,17 +173,19 @@ def _cmd_landmarks(args) -> int:
 
 
 # ---- perch / ground --------------------------------------------------------------------
-def _bird_options(args) -> dict:
-    return {"wings": not getattr(args, "no_wings", False),
-            "massive_legs": getattr(args, "massive_legs", False),
-            "slenderness": getattr(args, "slenderness", None),
-            "cog_shift_m": getattr(args, "cog_shift", 0.0) or 0.0,
-            "foot": getattr(args, "foot", "rigid")}
+def _model_options(args):
+    from .jobs.inputs import ModelOptions
+
+    return ModelOptions(wings=not getattr(args, "no_wings", False),
+                        massive_legs=getattr(args, "massive_legs", False),
+                        slenderness=getattr(args, "slenderness", None),
+                        cog_shift_m=getattr(args, "cog_shift", 0.0) or 0.0,
+                        foot=getattr(args, "foot", "rigid"))
 
 
 def _write_result_dir(out, job: str, info: dict, columns: dict, replay, figures: dict) -> None:
     """All-or-nothing: timeseries.csv (with replay columns), run.json, figures."""
-    from .output import staged_output, write_csv, write_json
+    from .jobs.output import staged_output, write_csv, write_json
     from .viz.replay import replay_columns
 
     with staged_output(out) as stage:
@@ -199,48 +201,27 @@ def _write_result_dir(out, job: str, info: dict, columns: dict, replay, figures:
         _figures(stage, job, **figures)
 
 
+def perch_options(args):
+    """The perch job's options from the command line."""
+    from .jobs.perch import PerchOptions
+
+    return PerchOptions(kinematics=args.kinematics, species=args.species, model=_model_options(args),
+                        cutoff_hz=args.cutoff_hz, toe_off_time_s=args.toe_off_time,
+                        sample_step_s=args.sample_step, aero=bool(args.aero))
+
+
 def run_perch_job(args):
     """The perch job as the CLI runs it: returns (info, PerchResult, PerchResult-without-wings)."""
-    from .aero import WingAeroParams
-    from .model import load_bird
-    from .perch import run_perch
-    from .trials import DEFAULT_TRIALS, load_trial
+    from .jobs.perch import perch_job
 
-    opts = _bird_options(args)
-    bird = load_bird(args.species, "ground", **opts)
-    trial = load_trial(args.kinematics or DEFAULT_TRIALS["perch"], wings=opts["wings"],
-                       limits=bird.joint_limits(), cutoff_hz=args.cutoff_hz)
-    T = args.toe_off_time or trial.toe_off_time_s
-    if not T:
-        from .errors import InputError
-
-        raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
-                         "or pass --toe-off-time", source=str(trial.path), field="toe_off_time_s")
-    traj = trial.sample(dt=args.sample_step)
-    aero = WingAeroParams() if args.aero else None
-    result = run_perch(bird, traj, T, aero=aero)
-    no_wings = None
-    if opts["wings"]:
-        bird_nw = load_bird(args.species, "ground", **{**opts, "wings": False})
-        no_wings = run_perch(bird_nw, traj, T)
-    s = dict(result.summary)
-    info = {"job": "perch", "species": bird.morphology.name, "kinematics": str(trial.path),
-            "reconstructed": trial.reconstructed, "wings": opts["wings"],
-            "aero": bool(args.aero), "model_options": opts, **s}
-    if no_wings is not None:
-        sn = no_wings.summary
-        info["without_wings"] = sn
-        info["wing_effect_peak_vertical_force"] = (s["peak_vertical_force_over_weight"]
-                                                   / sn["peak_vertical_force_over_weight"] - 1)
-        info["wing_effect_peak_grip_torque"] = (s["peak_grip_torque_normalised"]
-                                                / sn["peak_grip_torque_normalised"] - 1)
-    return info, result, no_wings
+    job = perch_job(perch_options(args))
+    return job.info, job.result, job.without_wings
 
 
 def _cmd_perch(args) -> int:
     info, result, no_wings = run_perch_job(args)
     if args.out:
-        from .results import perch_columns
+        from .jobs.results import perch_columns
         from .viz.replay import replay_from_reactions
 
         replay = replay_from_reactions(result.bird, result.trajectory, result.reactions,
@@ -272,7 +253,7 @@ def _cmd_perch(args) -> int:
 
 
 def _stiffness(text: str):
-    from .contact import STIFFNESS_PRESETS_N_PER_M
+    from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M
 
     if text in STIFFNESS_PRESETS_N_PER_M:
         return text
@@ -304,88 +285,31 @@ def _per_joint_arg(text: str):
         raise argparse.ArgumentTypeError(usage) from err
 
 
+def ground_options(args, stiffness=None):
+    """The ground job's options from the command line."""
+    from .jobs.ground import GroundOptions
+
+    return GroundOptions(kinematics=args.kinematics, species=args.species, model=_model_options(args),
+                         cutoff_hz=args.cutoff_hz,
+                         stiffness=args.stiffness if stiffness is None else stiffness,
+                         integrator=args.integrator, dt_s=args.dt, actuation=args.actuation,
+                         joint_stiffness=args.joint_stiffness, joint_damping=args.joint_damping,
+                         feedforward=bool(args.feedforward), foot_stiffness=args.foot_stiffness,
+                         foot_damping=args.foot_damping, aero=bool(args.aero))
+
+
 def run_ground_job(args, stiffness=None):
     """The ground job as the CLI runs it: returns (info, GroundResult)."""
-    from .ground import run_ground
-    from .model import load_bird
-    from .simulate import SimulationSettings
-    from .trials import DEFAULT_TRIALS, load_trial
+    from .jobs.ground import ground_job
 
-    opts = _bird_options(args)
-    bird = load_bird(args.species, "ground", **opts)
-    trial = load_trial(args.kinematics or DEFAULT_TRIALS["ground"], wings=opts["wings"],
-                       limits=bird.joint_limits(), cutoff_hz=args.cutoff_hz)
-    from .errors import InputError, UnknownNameError
-    from .ground import (
-        FOOT_DEFAULT_DAMPING_N_M_S_PER_RAD,
-        FOOT_DEFAULT_STIFFNESS_N_M_PER_RAD,
-        simulation_options,
-    )
-
-    if opts["wings"] and not trial.has_wings:
-        raise InputError("the trial has no wing motion (wing columns or x_wing_* metadata); "
-                         "drop --wings (and --aero) or use a trial with wing motion",
-                         source=str(trial.path), field="--wings")
-    if opts["foot"] == "rigid" and (args.foot_stiffness is not None or args.foot_damping is not None):
-        raise InputError("--foot-stiffness and --foot-damping need --foot articulated",
-                         field="--foot")
-    foot_k = FOOT_DEFAULT_STIFFNESS_N_M_PER_RAD if args.foot_stiffness is None else args.foot_stiffness
-    foot_c = FOOT_DEFAULT_DAMPING_N_M_S_PER_RAD if args.foot_damping is None else args.foot_damping
-    option_of = {"stiffness": "--joint-stiffness", "joint_stiffness": "--joint-stiffness",
-                 "damping": "--joint-damping", "actuation": "--actuation", "mode": "--actuation",
-                 "stiffness_n_m_per_rad": "--foot-stiffness", "damping_n_m_s_per_rad": "--foot-damping"}
-    def named_for_the_cli(fn, *a, **kw):
-        """fn(*a, **kw), its errors naming the CLI option instead of the API field."""
-        try:
-            return fn(*a, **kw)
-        except UnknownNameError as err:  # a joint name in --joint-stiffness / --joint-damping
-            kind = err.kind
-            for field, option in option_of.items():
-                kind = kind.replace(f"'{field}'", option)
-            raise UnknownNameError(kind, err.name, err.valid) from err
-        except InputError as err:
-            if err.field not in option_of:
-                raise
-            message = str(err).split(": ", 1)[-1]
-            raise InputError(message, field=option_of[err.field], value=err.value) from err
-
-    extra = named_for_the_cli(simulation_options, args.actuation, joint_stiffness=args.joint_stiffness,
-                              joint_damping=args.joint_damping, feedforward=args.feedforward,
-                              foot=opts["foot"], foot_stiffness=foot_k, foot_damping=foot_c)
-    aero = None
-    if args.aero:
-        from .aero import WingAeroParams
-
-        if not opts["wings"]:
-            raise InputError("--aero needs --wings (and a trial with wing motion)", field="--aero")
-        aero = WingAeroParams()
-    dynamic = args.actuation != "kinematic" or opts["foot"] != "rigid" or aero is not None
-    # dynamic runs are stiff (see avianid.actuation): the implicit adaptive integrator
-    integrator = args.integrator or ("adaptive" if dynamic else "rk4")
-    settings = SimulationSettings(integrator=integrator, dt_s=args.dt)
-    k = args.stiffness if stiffness is None else stiffness
-    result = named_for_the_cli(run_ground, bird, trial.motion, k, settings, aero=aero, **extra)
-    act = extra.get("actuation")
-    info = {"job": "ground", "species": bird.morphology.name, "kinematics": str(trial.path),
-            "reconstructed": trial.reconstructed, "stiffness": k,
-            "actuation_setting": "kinematic" if act is None else act.describe(),
-            "actuation_options": {"mode": args.actuation, "joint_stiffness_n_m_per_rad": args.joint_stiffness,
-                                  "joint_damping_n_m_s_per_rad": args.joint_damping,
-                                  "feedforward": bool(args.feedforward)},
-            "foot": opts["foot"],
-            "foot_options": ({"stiffness_n_m_per_rad": foot_k, "damping_n_m_s_per_rad": foot_c}
-                             if opts["foot"] != "rigid" else None),
-            "aero": aero is not None,
-            "stiffness_n_per_m": result.simulation.contact.stiffness_n_per_m,
-            "experimental_toe_off_time_s": trial.toe_off_time_s, "model_options": opts,
-            **result.summary}
-    return info, result
+    job = ground_job(ground_options(args, stiffness))
+    return job.info, job.result
 
 
 def _cmd_ground(args) -> int:
     info, result = run_ground_job(args)
     if args.out:
-        from .results import ground_columns
+        from .jobs.results import ground_columns
         from .viz.replay import replay_from_simulation
 
         replay = replay_from_simulation(result.bird, result.simulation,
@@ -437,8 +361,8 @@ def _cmd_replay(args) -> int:
     from pathlib import Path
 
     from .errors import InputError
-    from .model import load_bird
-    from .output import read_csv_columns
+    from .jobs.output import read_csv_columns
+    from .model.bird import load_bird
 
     d = Path(args.result_dir)
     run, ts = d / "run.json", d / "timeseries.csv"
@@ -476,7 +400,7 @@ def _cmd_replay(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from .bench import run_bench
+    from .studies.bench import run_bench
 
     r = run_bench(sweep=not args.no_sweep, repeats=args.repeats, dynamic=not args.no_dynamic)
     if args.json:
@@ -511,9 +435,9 @@ def _cmd_bench(args) -> int:
 def _cmd_reproduce(args) -> int:
     import time
 
-    from .output import staged_output, write_csv, write_json
-    from .reproduce import report_markdown, run_reproduction
-    from .results import ground_columns, perch_columns
+    from .jobs.output import staged_output, write_csv, write_json
+    from .jobs.results import ground_columns, perch_columns
+    from .studies.reproduce import report_markdown, run_reproduction
     from .viz import ReplayStyle, replay_from_reactions, replay_from_simulation, write_static_html
     from .viz.plots import figures_for_job
 
@@ -623,7 +547,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_landmarks)
 
     def add_trial_args(s, job):
-        from .trials import DEFAULT_SPECIES, DEFAULT_TRIALS
+        from .kinematics.trials import DEFAULT_SPECIES, DEFAULT_TRIALS
 
         s.add_argument("kinematics", nargs="?", default=None,
                        help=f"kinematics file (default: the bundled {DEFAULT_TRIALS[job]} "
@@ -711,7 +635,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip the PD / series-elastic / articulated-foot runs")
     s.set_defaults(func=_cmd_bench)
 
-    from . import sweep
+    from .studies import sweep
 
     s = sub.add_parser("sweep", help="run a parameter sweep locally or on a Dask cluster",
                        epilog=sweep.parameters_text(),

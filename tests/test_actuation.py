@@ -1,5 +1,5 @@
-"""Tests of the dynamic actuation modes (avianid.actuation, simulate(actuation=...)) and of
-the joint-compliance experiment (avianid.compliance, avianid.viz.compliance).
+"""Tests of the dynamic actuation modes (avianid.dynamics.actuation, simulate(actuation=...)) and of
+the joint-compliance experiment (avianid.studies.joint_compliance, avianid.viz.compliance).
 
 Independent references: the kinematic (prescribed-joint) engine, which shares no code with
 the full-forward-dynamics path; Pinocchio's own CRBA / RNEA / energies and frame Jacobians
@@ -17,7 +17,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from avianid.actuation import (
+from avianid.conventions import LEG_JOINTS, G
+from avianid.dynamics.actuation import (
     Actuation,
     PassiveJoint,
     critical_damping,
@@ -26,12 +27,11 @@ from avianid.actuation import (
     passive_torque,
     tracking_error_summary,
 )
-from avianid.conventions import LEG_JOINTS, G
 from avianid.errors import InputError, SimulationError, UnknownNameError
-from avianid.kinematics import JointMotion
-from avianid.model import load_bird
-from avianid.simulate import SimulationSettings, simulate
-from avianid.sweep import _SYNTHETIC, synthetic_motion
+from avianid.kinematics.trajectory import JointMotion
+from avianid.model.bird import load_bird
+from avianid.simulate.engine import SimulationSettings, simulate
+from avianid.studies.sweep import _SYNTHETIC, synthetic_motion
 
 ADAPTIVE = SimulationSettings(integrator="adaptive", t_end_s=0.1)
 
@@ -172,7 +172,7 @@ def test_pd_tracking_converges_to_the_kinematic_result():
     angle differences from the kinematic run (a separate engine) fall monotonically, and
     from K_p = 1e4 N m/rad (2000 m g L_max per rad) on they are inside the paper's tuned-PD
     figures (< 0.2 %, < 0.1 deg); so does the tracking error."""
-    from avianid.compliance import pd_convergence_study
+    from avianid.studies.joint_compliance import pd_convergence_study
 
     doc = pd_convergence_study("synthetic", gains_n_m_per_rad=(1e2, 1e3, 1e4), t_end_s=0.1)
     json.dumps(doc)
@@ -347,7 +347,7 @@ def test_rk4_agrees_with_the_stiff_integrator_below_its_stability_limit(bird, mo
 
 def test_sweep_ground_case_with_actuation_and_foot(bird, motion):
     """The sweep's new parameters reach simulate(): a case equals the direct run."""
-    from avianid import sweep
+    from avianid.studies import sweep
 
     spec = sweep.spec_from_dict(
         {
@@ -386,7 +386,7 @@ def test_joint_compliance_experiment_and_figure():
     """Bookkeeping of the experiment on the made-up stuttering motion (two spring
     stiffnesses, both spring variants, one foot): JSON-ready, the rigid model stutters,
     the findings are read off the runs, and the figure plots those numbers."""
-    from avianid.compliance import joint_compliance_experiment
+    from avianid.studies.joint_compliance import joint_compliance_experiment
     from avianid.viz.compliance import plot_joint_compliance
 
     doc = joint_compliance_experiment(
@@ -427,7 +427,7 @@ def test_joint_compliance_experiment_and_figure():
 def test_experiment_applies_its_rotor_inertia_to_every_free_joint():
     """armature_kg_m2 reaches the series-elastic and the foot runs (a 100x larger rotor
     inertia changes both take-offs) and is recorded in the inputs."""
-    from avianid.compliance import joint_compliance_experiment
+    from avianid.studies.joint_compliance import joint_compliance_experiment
 
     kw = dict(joint_stiffness_over_mgl=(20.0,), foot_stiffness_n_m_per_rad=(4.0,), spring_variants=("sagging",),
               t_end_s=0.1)
@@ -442,7 +442,7 @@ def test_experiment_applies_its_rotor_inertia_to_every_free_joint():
 def test_convergence_and_stutter_bookkeeping_on_made_up_rows():
     """The decision logic of the experiment on hand-made rows (no simulation): a failed or
     grounded run ends 'within the paper's figures' and is no cure of the stutter."""
-    from avianid.compliance import summarise_findings, within_paper_figures_from
+    from avianid.studies.joint_compliance import summarise_findings, within_paper_figures_from
 
     def pd_row(k, dv=None, da=None):
         return {"gain_n_m_per_rad": k} if dv is None else {

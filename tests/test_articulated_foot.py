@@ -12,14 +12,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from avianid.actuation import Actuation, PassiveJoint
 from avianid.conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, LEG_JOINTS, G
+from avianid.dynamics.actuation import Actuation, PassiveJoint
 from avianid.errors import InputError
-from avianid.model import load_bird
-from avianid.morphology import load_species
-from avianid.simulate import SimulationSettings, articulated_foot_joints, simulate
-from avianid.sweep import synthetic_motion
-from avianid.urdf import (
+from avianid.model.bird import load_bird
+from avianid.model.morphology import load_species
+from avianid.model.urdf import (
     ARTICULATED_FOOT_CONTACTS,
     FOOT_JOINTS,
     FRAME_MID_TOE,
@@ -27,6 +25,8 @@ from avianid.urdf import (
     ModelVariant,
     urdf_string,
 )
+from avianid.simulate.engine import SimulationSettings, articulated_foot_joints, simulate
+from avianid.studies.sweep import synthetic_motion
 
 THREE = ARTICULATED_FOOT_CONTACTS
 TWO = (FRAME_REAR_TOE, FRAME_FRONT_TOE)

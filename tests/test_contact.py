@@ -1,4 +1,4 @@
-"""Tests of the toe contact laws (avianid.contact)."""
+"""Tests of the toe contact laws (avianid.dynamics.contact)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from avianid.contact import (
+from avianid.dynamics.contact import (
     STIFFNESS_PRESETS_N_PER_M,
     ContactLaw,
     SpringDamperContact,

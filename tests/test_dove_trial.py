@@ -18,11 +18,11 @@ import numpy as np
 import pytest
 
 from avianid.conventions import LEG_JOINTS, G
-from avianid.io import read_kinematics
-from avianid.kinematics import check_limits, relative_to_absolute
-from avianid.model import load_bird
-from avianid.perch import VALID_T_OVER_T, run_perch
-from avianid.wing import WingKinematicsParams, wing_motion
+from avianid.jobs.perch import VALID_T_OVER_T, run_perch
+from avianid.kinematics.files import read_kinematics
+from avianid.kinematics.trajectory import check_limits, relative_to_absolute
+from avianid.kinematics.wing import WingKinematicsParams, wing_motion
+from avianid.model.bird import load_bird
 
 from .conftest import ROOT
 
@@ -141,8 +141,8 @@ def test_joints_stay_within_their_limits_at_every_sample(trial):
 
 
 def test_the_job_loader_builds_the_same_motion(trial):
-    """avianid.trials (what ``avianid perch`` runs) reads the x_wing_* keys the same way."""
-    from avianid.trials import load_trial
+    """avianid.kinematics.trials (what ``avianid perch`` runs) reads the x_wing_* keys the same way."""
+    from avianid.kinematics.trials import load_trial
 
     job = load_trial("diamond_dove_perch")
     assert job.has_wings and job.reconstructed and job.toe_off_time_s == trial.T
@@ -203,7 +203,7 @@ def test_reaction_is_mass_times_com_acceleration_minus_gravity(trial):
     """Newton: F = m (a_G - g), with a_G from a central difference of the CoM positions the
     model reports (1 kHz).  The leg spline's acceleration is continuous with kinks at the
     knots, where the difference is off by up to ~1-2 % of g; the wing model's acceleration
-    steps where the upstroke starts and ends (avianid.wing), so the samples beside those
+    steps where the upstroke starts and ends (avianid.kinematics.wing), so the samples beside those
     two instants are skipped."""
     w = trial.wing
     steps = np.array([w.t_start, w.t_start + w.upstroke_period_s])

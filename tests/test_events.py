@@ -1,11 +1,11 @@
-"""Tests of the contact-event bookkeeping (avianid.events) on hand-made transition logs."""
+"""Tests of the contact-event bookkeeping (avianid.simulate.events) on hand-made transition logs."""
 
 from __future__ import annotations
 
 import pytest
 
 from avianid.errors import InputError
-from avianid.events import ContactTransition, Event, contact_timeline
+from avianid.simulate.events import ContactTransition, Event, contact_timeline
 
 NAMES = ("rear_toe", "front_toe")
 

@@ -4,7 +4,7 @@ The blade-element forces enter the forward dynamics as Pinocchio external forces
 (``simulate(..., external_forces=...)``, ``run_ground(..., aero=...)``).  Checked here:
 the external-force path with zero forces is the kinematic engine (a second,
 independent engine); the reported CoM acceleration carries exactly the aerodynamic force
-that :func:`avianid.aero.aero_wrench_world` (world-frame strip sums, another code path)
+that :func:`avianid.dynamics.aero.aero_wrench_world` (world-frame strip sums, another code path)
 gives for the simulated states; and the CoM velocity integrated from the reported
 forces matches the CoM velocity of the states (impulse-momentum).
 
@@ -21,10 +21,10 @@ import pinocchio as pin
 import pytest
 
 from avianid import InputError, JointMotion, SimulationSettings, WingAeroParams, load_bird, load_trial
-from avianid.aero import aero_wrench_world
 from avianid.conventions import G
-from avianid.ground import run_ground
-from avianid.wing import WingKinematicsParams, wing_motion
+from avianid.dynamics.aero import aero_wrench_world
+from avianid.jobs.ground import run_ground
+from avianid.kinematics.wing import WingKinematicsParams, wing_motion
 
 from .conftest import run_cli
 
@@ -118,7 +118,7 @@ def test_cli_aero_without_wings_is_a_clear_error(tmp_path):
 
 def test_sweep_ground_case_applies_the_aerodynamics():
     """A ground sweep case with aerodynamics = true is run_ground(..., aero=defaults)."""
-    from avianid import sweep
+    from avianid.studies import sweep
 
     spec = sweep.spec_from_dict({"job": "ground", "base": {"kinematics": "synthetic", "wings": True,
                                                            "integrator": "adaptive"},

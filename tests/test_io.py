@@ -1,4 +1,4 @@
-"""Tests of avianid.io: kinematics files, OpenSim .mot, digitised landmarks, bad input."""
+"""Tests of avianid.kinematics.files: kinematics files, OpenSim .mot, digitised landmarks, bad input."""
 
 import math
 import re
@@ -7,10 +7,10 @@ import warnings
 import numpy as np
 import pytest
 
-import avianid.io as aio
+import avianid.kinematics.files as aio
 from avianid.conventions import LEG_JOINTS
 from avianid.errors import InputError
-from avianid.io import (
+from avianid.kinematics.files import (
     KinematicsFile,
     KinematicsMetadata,
     read_kinematics,
@@ -19,7 +19,7 @@ from avianid.io import (
     write_kinematics,
     write_mot,
 )
-from avianid.kinematics import (
+from avianid.kinematics.trajectory import (
     LANDMARK_NAMES,
     JointMotion,
     Trajectory,

@@ -1,4 +1,4 @@
-"""Tests of avianid.kinematics: trajectories, conventions, landmarks, splines and smoothing.
+"""Tests of avianid.kinematics.trajectory: trajectories, conventions, landmarks, splines and smoothing.
 
 Every physics quantity is checked against something computed independently here: closed-form
 derivatives of a sum of sines, geometry of digitised points built in the test, convergence
@@ -13,7 +13,7 @@ import pytest
 
 from avianid.conventions import LEG_JOINTS
 from avianid.errors import InputError, UnknownNameError
-from avianid.kinematics import (
+from avianid.kinematics.trajectory import (
     ABSOLUTE_SEGMENTS,
     DEFAULT_LIMITS,
     LANDMARK_NAMES,

@@ -1,4 +1,4 @@
-"""Tests of avianid.modulation: the TMT rate and drop modifications (paper section 4.2).
+"""Tests of avianid.studies.modulation: the TMT rate and drop modifications (paper section 4.2).
 
 Kinematics: exact derivatives (finite differences), C2 joins, factor 1, the defining
 identities of each modification, phases, joint limits and errors.  Physics: changing
@@ -28,13 +28,13 @@ import pinocchio as pin
 import pytest
 from scipy.integrate import trapezoid
 
-from avianid import modulation as mod
+from avianid.studies import modulation as mod
 from avianid.conventions import LEG_JOINTS, G
 from avianid.errors import InputError, UnknownNameError
-from avianid.kinematics import JointMotion
-from avianid.model import load_bird
-from avianid.simulate import SimulationSettings
-from avianid.sweep import synthetic_motion
+from avianid.kinematics.trajectory import JointMotion
+from avianid.model.bird import load_bird
+from avianid.simulate.engine import SimulationSettings
+from avianid.studies.sweep import synthetic_motion
 
 # ---------------------------------------------------------------------------------------
 # Constructed motions
@@ -510,7 +510,7 @@ def test_modulation_study_is_json_ready(bird):
 
 
 def test_sweep_parameters_call_these_functions():
-    from avianid.sweep import PARAMETERS, _resolve_hook
+    from avianid.studies.sweep import PARAMETERS, _resolve_hook
 
     assert _resolve_hook(PARAMETERS["tmt_rate_scale"].requires) is mod.scale_tmt_rate
     assert _resolve_hook(PARAMETERS["tmt_drop_scale"].requires) is mod.deepen_tmt_drop
@@ -519,7 +519,7 @@ def test_sweep_parameters_call_these_functions():
 @pytest.mark.parametrize("name, key", [("tmt_rate", "tmt_rate_scale"),
                                        ("tmt_drop", "tmt_drop_scale")])
 def test_bundled_sweep_specs(name, key):
-    from avianid.sweep import load_spec
+    from avianid.studies.sweep import load_spec
 
     spec = load_spec(name)
     assert spec.job == "ground" and spec.swept == (key,)
@@ -527,7 +527,7 @@ def test_bundled_sweep_specs(name, key):
 
 
 def test_tipping_trend_counts_no_tip_as_later_and_needs_a_real_delay():
-    from avianid.modulation import _later_or_never
+    from avianid.studies.modulation import _later_or_never
 
     def rows(*times):
         return [{"first_tipping_time_s": t} for t in times]

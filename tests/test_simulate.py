@@ -1,4 +1,4 @@
-"""Tests of the hybrid forward dynamics on compliant ground (avianid.simulate).
+"""Tests of the hybrid forward dynamics on compliant ground (avianid.simulate.engine).
 
 Models are inline URDFs with a planar root built here (the model layer is not used, so
 these tests exercise the engine on models that are not birds).  Gravity is set to -y on
@@ -15,10 +15,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from avianid.contact import SpringDamperContact
 from avianid.conventions import G
+from avianid.dynamics.contact import SpringDamperContact
 from avianid.errors import InputError, SimulationError, UnknownNameError
-from avianid.simulate import (
+from avianid.model.toy_jumper import ToyJumper, toy_jumper_urdf_string
+from avianid.simulate.engine import (
     SimulationSettings,
     _Engine,
     _make_dynamics,
@@ -27,7 +28,6 @@ from avianid.simulate import (
     simulate,
     static_equilibrium,
 )
-from avianid.toy_jumper import ToyJumper, toy_jumper_urdf_string
 
 
 def planar_model(xml: str) -> pin.Model:
@@ -625,7 +625,7 @@ def test_no_take_off_is_a_flag_not_an_error(leg_model):
 def test_explicit_kinematic_actuation_is_the_default_engine(leg_model):
     """Actuation() with no passive joints runs the centroidal engine unchanged; the new
     summary fields say so."""
-    from avianid.actuation import Actuation
+    from avianid.dynamics.actuation import Actuation
 
     st = SimulationSettings(integrator="adaptive", output_step_s=1e-3)
     ref = simulate(leg_model, jump_motion(0.1), "firm", settings=st)
@@ -643,8 +643,8 @@ def test_dynamic_accelerations_satisfy_the_equations_of_motion(mode):
     every free row (Pinocchio RNEA and frame Jacobians, computed here), with the prescribed
     joints at the motion's acceleration: the CRBA partition (kinematic leg, passive toe)
     and ABA (PD leg, passive toe)."""
-    from avianid.actuation import Actuation, PassiveJoint
-    from avianid.simulate import _Dynamic, resolve_contact
+    from avianid.dynamics.actuation import Actuation, PassiveJoint
+    from avianid.simulate.engine import _Dynamic, resolve_contact
 
     model = planar_model(leg_xml(toes_on_digits=True))
     act = Actuation() if mode == "hybrid" else Actuation.pd(300.0, 2.0)
@@ -692,7 +692,7 @@ def test_stiff_passive_toe_joint_converges_to_the_locked_joint(leg_model):
     """Toes on a child link: a passive toe joint of rising stiffness (dynamic path, CRBA
     partition) converges to the same joint locked at 0 by the motion (centroidal engine,
     moving contact frames), about tenfold per decade of stiffness."""
-    from avianid.actuation import PassiveJoint
+    from avianid.dynamics.actuation import PassiveJoint
 
     model = planar_model(leg_xml(toes_on_digits=True))
     motion = jump_motion()

@@ -1,4 +1,4 @@
-"""Tests of the toy tipping jumper (avianid.toy_jumper) and its simulation (fig. 6).
+"""Tests of the toy tipping jumper (avianid.model.toy_jumper) and its simulation (fig. 6).
 
 The analytic CoP (eq. 4) assumes the foot fixed on rigid ground; the simulation rests
 the foot on springs, so the body's world motion differs from the prescribed one by the
@@ -18,11 +18,10 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from avianid.contact import SpringDamperContact
 from avianid.conventions import G
+from avianid.dynamics.contact import SpringDamperContact
 from avianid.errors import InputError, UnknownNameError
-from avianid.simulate import SimulationSettings, simulate
-from avianid.toy_jumper import (
+from avianid.model.toy_jumper import (
     TOY_JOINTS,
     ToyJumper,
     ToyJumperMotion,
@@ -32,6 +31,7 @@ from avianid.toy_jumper import (
     toy_jumper_urdf,
     toy_jumper_urdf_string,
 )
+from avianid.simulate.engine import SimulationSettings, simulate
 
 JUMPER = ToyJumper()
 

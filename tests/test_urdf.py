@@ -5,8 +5,8 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from avianid.morphology import load_species
-from avianid.urdf import COMMITTED_VARIANTS, URDF_DIR, urdf_path, urdf_string
+from avianid.model.morphology import load_species
+from avianid.model.urdf import COMMITTED_VARIANTS, URDF_DIR, urdf_path, urdf_string
 
 from .conftest import SPECIES
 

@@ -17,9 +17,9 @@ import pytest
 import umsgpack
 
 from avianid.conventions import FRAME_BODY_COG, FRAME_FRONT_TOE, FRAME_REAR_TOE, G
+from avianid.dynamics.inverse import support_reactions
 from avianid.errors import InputError
-from avianid.inverse import support_reactions
-from avianid.model import load_bird
+from avianid.model.bird import load_bird
 from avianid.viz import ReplayData, ReplayStyle, replay_from_reactions, write_static_html
 from avianid.viz import scene as sc
 
@@ -450,7 +450,7 @@ def test_static_html_file_is_self_contained_and_written_atomically(perch_case, t
 
 # ----------------------------------------------------------------------------- browser
 
-BODY_RGB = np.array([0.45, 0.55, 0.75])  # avianid.urdf's "body" material
+BODY_RGB = np.array([0.45, 0.55, 0.75])  # avianid.model.urdf's "body" material
 
 
 def _chromium() -> str | None:

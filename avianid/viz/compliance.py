@@ -1,4 +1,4 @@
-"""Figure of the joint-compliance experiment (GitHub issue 8; :mod:`avianid.compliance`).
+"""Figure of the joint-compliance experiment (GitHub issue 8; :mod:`avianid.studies.joint_compliance`).
 
 :func:`plot_joint_compliance` draws, against the series-elastic joint stiffness (log
 axis, in units of m g L_max): stutter yes/no, the peak vertical ground force (and the
@@ -30,7 +30,7 @@ def _column(entries, key):
 
 
 def plot_joint_compliance(doc: dict, path: str | Path | None = None) -> Figure:
-    """The experiment dict of :func:`avianid.compliance.joint_compliance_experiment` as a
+    """The experiment dict of :func:`avianid.studies.joint_compliance.joint_compliance_experiment` as a
     four-panel figure (module docstring; the spring variants as solid / dashed lines, the
     stutter flags of the second variant drawn 0.04 higher so both stay visible); written
     to ``path`` if given."""

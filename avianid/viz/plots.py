@@ -58,8 +58,8 @@ import pinocchio as pin
 from ..analytic import Jump1DResult, PlanarJumper, PlanarJumpResult, SpringJumpResult
 from ..conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, LEG_JOINTS, G
 from ..errors import InputError, UnknownNameError
-from ..model import BirdModel
-from ..perch import VALID_T_OVER_T, PerchResult
+from ..jobs.perch import VALID_T_OVER_T, PerchResult
+from ..model.bird import BirdModel
 from ..stability import StabilityMap, StabilityWindows, stability_windows
 
 __all__ = [
@@ -489,7 +489,7 @@ def plot_perch_reactions(with_wings: PerchResult, without_wings: PerchResult | N
     """Figure 9: perch reactions against t/T, with and without wings, t/T > 0.7 greyed.
 
     Panels (a) F_x / mg, (b) F_y / mg, (c) gripping torque T / (m g L_max) (positive
-    nose-up), from each :class:`avianid.perch.PerchResult`'s ``reactions``; blue with
+    nose-up), from each :class:`avianid.jobs.perch.PerchResult`'s ``reactions``; blue with
     wings, grey without.  The region after ``perch.VALID_T_OVER_T`` = 0.7, where the model
     ignores the toes disengaging, is shaded (gid ``invalid_region``).  Line gids:
     ``F_x:<label>``, ``F_y:<label>``, ``torque:<label>``.
@@ -531,9 +531,9 @@ def plot_perch_reactions(with_wings: PerchResult, without_wings: PerchResult | N
 
 
 def _simulation_result(result):
-    """Check that ``result`` is an ``avianid.simulate.SimulationResult`` (imported here so
+    """Check that ``result`` is an ``avianid.simulate.engine.SimulationResult`` (imported here so
     the figure functions for the other jobs do not need the simulator)."""
-    from ..simulate import SimulationResult
+    from ..simulate.engine import SimulationResult
 
     if not isinstance(result, SimulationResult):
         raise InputError(f"expected a SimulationResult, got {type(result).__name__}",
@@ -546,7 +546,7 @@ def plot_ground_jump(results: Mapping[str, Any], bird: BirdModel, *,
                      path: PathLike | None = None) -> Figure:
     """Figure 11: ground take-off time histories for several cases (e.g. stiffnesses).
 
-    ``results``: {label: ``avianid.simulate.SimulationResult``}, in the order soft, firm,
+    ``results``: {label: ``avianid.simulate.engine.SimulationResult``}, in the order soft, firm,
     hard (drawn blue, green, red); ``bird``: the model simulated (its mass and
     L_max = ``bird.morphology.leg_length_max_m``).  Time is t / T with T =
     ``toe_off_time_s`` for every case (the paper uses the experimental toe-off time), or
@@ -892,7 +892,7 @@ def plot_simulation_frames(result, bird: BirdModel, *, interval_s: float = 0.02,
                            max_frames: int = 12, path: PathLike | None = None) -> Figure:
     """Figure 10: frame strip of a ground simulation, frames ``interval_s`` apart (0.02 s).
 
-    ``result``: an ``avianid.simulate.SimulationResult``; ``bird``: the simulated model.
+    ``result``: an ``avianid.simulate.engine.SimulationResult``; ``bird``: the simulated model.
     Frames are the samples nearest to t_start + j interval_s (default from the first
     sample over the whole run, at most ``max_frames``).  The CoP is the result's
     ``cop_x`` (NaN in flight), the arrow a_G - g_vec, the windows from

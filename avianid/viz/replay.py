@@ -25,7 +25,7 @@ import pinocchio as pin
 from .. import stability
 from ..conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, G
 from ..errors import InputError
-from ..model import BirdModel
+from ..model.bird import BirdModel
 
 # Tolerance on the CoM recomputed from the configuration vs the reactions' CoM [m, relative
 # to the leg length]: catches a contact pose or joint mapping that differs from the one
@@ -138,14 +138,14 @@ def replay_from_reactions(bird: BirdModel, trajectory, reactions, windows=None, 
                           root_pitch_rad: float = 0.0, grip: bool = True,
                           label: str = "avianid replay",
                           source: str = "trajectory") -> ReplayData:
-    """A replay of support reactions (a perch result, :func:`avianid.inverse.support_reactions`).
+    """A replay of support reactions (a perch result, :func:`avianid.dynamics.inverse.support_reactions`).
 
     ``bird``: the model to draw -- the perch kind (foot welded at the world origin) or the
     ground kind, whose root is then held at the reactions' contact point with pitch
     ``root_pitch_rad`` (the contact pose the reactions were computed with).
     ``trajectory``: anything with ``t`` (n,), ``q`` (n, k) and ``joint_names`` (k,);
     columns are matched to the model's joints by name (extra columns are ignored).
-    ``reactions``: :class:`avianid.inverse.Reactions` on the same time samples.
+    ``reactions``: :class:`avianid.dynamics.inverse.Reactions` on the same time samples.
     ``windows``: a :class:`avianid.stability.StabilityWindows`, or None to compute them:
 
     * ``grip=True`` (the prehensile perch, paper fig. 8b): the CoP is drawn at the single
@@ -222,14 +222,14 @@ def replay_from_reactions(bird: BirdModel, trajectory, reactions, windows=None, 
 
 def replay_from_simulation(bird: BirdModel, result, windows=None, *,
                            label: str = "avianid replay") -> ReplayData:
-    """A replay of a ground simulation (:class:`avianid.simulate.SimulationResult`).
+    """A replay of a ground simulation (:class:`avianid.simulate.engine.SimulationResult`).
 
     ``bird``: the simulated ground model.  ``windows``: per-sample
     :class:`avianid.stability.StabilityWindows` (default
-    :func:`avianid.ground.simulation_windows`: the loaded toes' window).  Per-toe ground
+    :func:`avianid.jobs.ground.simulation_windows`: the loaded toes' window).  Per-toe ground
     forces are drawn at the toes; nothing for a toe carrying no load.
     """
-    from ..ground import simulation_windows
+    from ..jobs.ground import simulation_windows
 
     if result.q.shape[1] != bird.model.nq:
         raise InputError(f"the result has {result.q.shape[1]} coordinates, the model "

@@ -7,7 +7,7 @@ jumping from a perch in the high-speed videos of Provini & Abourachid (2018, Sci
 a sinusoidal wing model whose upstroke period and elevation amplitude they estimated from
 the same videos.  Neither the digitised angles nor the wing parameters are published.  This
 script makes a joint-angle set and wing parameters *of the same form* whose perch inverse
-dynamics (``avianid.perch.run_perch``) show what the paper reports (section 4.1, figs. 8-9;
+dynamics (``avianid.jobs.perch.run_perch``) show what the paper reports (section 4.1, figs. 8-9;
 see ``TARGETS``).  It documents how; the data file it writes says so in its metadata.
 
 Timing (an assumption, see REFERENCE.md): the paper's fig. 8 shows 8 frames 0.033 s apart
@@ -38,13 +38,13 @@ The parametric model (:class:`DoveDesign`), from which the knots are generated:
   knee in front of the ankle-hip line (a bird's knee points forward).  The knots are stored
   as absolute segment angles (what the paper measured on video frames); the toolkit's reader
   converts them to joint angles and splines them (not-a-knot).
-* **Wings**: ``avianid.wing`` (the paper's sinusoidal elevation-and-extension upstroke, the
+* **Wings**: ``avianid.kinematics.wing`` (the paper's sinusoidal elevation-and-extension upstroke, the
   wing fully flexed at the start and fully extended at the end of the upstroke) with the
   upstroke start and end (the first downstroke begins at or just after toe-off, paper
   section 3), the lowest and highest shoulder elevation and a constant shoulder sweep (the
   folded wing lies back along the body).  Flexion angles, shoulder pitch and wrist twist keep
   the wing module's defaults.  The file's ``x_wing_*`` metadata give every
-  :class:`avianid.wing.WingKinematicsParams` field.
+  :class:`avianid.kinematics.wing.WingKinematicsParams` field.
 
 Fitting: the design vector is tuned with ``scipy.optimize.least_squares`` (trust-region,
 bounded; deterministic from the fixed start :data:`START`) on residuals computed from the
@@ -90,11 +90,11 @@ if str(HERE.parent.parent) not in sys.path:  # run from a source checkout withou
 
 from avianid.conventions import LEG_JOINTS, G  # noqa: E402
 from avianid.errors import InputError  # noqa: E402
-from avianid.io import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
-from avianid.kinematics import ABSOLUTE_SEGMENTS, JointMotion  # noqa: E402
-from avianid.model import BirdModel, load_bird  # noqa: E402
-from avianid.perch import VALID_T_OVER_T, PerchResult, run_perch  # noqa: E402
-from avianid.wing import WingKinematicsParams, wing_motion  # noqa: E402
+from avianid.kinematics.files import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
+from avianid.kinematics.trajectory import ABSOLUTE_SEGMENTS, JointMotion  # noqa: E402
+from avianid.model.bird import BirdModel, load_bird  # noqa: E402
+from avianid.jobs.perch import VALID_T_OVER_T, PerchResult, run_perch  # noqa: E402
+from avianid.kinematics.wing import WingKinematicsParams, wing_motion  # noqa: E402
 
 OUTPUT = HERE / "diamond_dove_perch.csv"
 SPECIES = "diamond_dove"
@@ -249,7 +249,7 @@ class DoveDesign:
         held after 1.0) [rad]: the leg's remaining freedom once the hip is placed.
     wing: (upstroke start [s], upstroke end [s], lowest and highest shoulder elevation
         [rad], constant shoulder sweep [rad], negative = swept back) of the
-        ``avianid.wing`` model.
+        ``avianid.kinematics.wing`` model.
     """
 
     cog_x0_m: float
@@ -644,7 +644,7 @@ NOTES = ("RECONSTRUCTION, NOT MEASURED DATA. Leg segment angles at 10 equally sp
          "over the 8 frames of fig. 8 of Parslew et al. 2018 (0.033 s apart, t = 0 at the "
          "initiation of the countermovement); toe_off_time_s = 0.165 is assumed (the toes "
          "disengage around frames 4-5, so t/T = 0.7 falls between them); the foot is held "
-         "horizontal on the perch; wing motion from the avianid.wing model with the "
+         "horizontal on the perch; wing motion from the avianid.kinematics.wing model with the "
          "x_wing_* parameters. The target_* keys give each published statement with the "
          "value avianid's perch model (run_perch, 1 kHz) achieves with and without wings; "
          "x_check_* give the plausibility checks. Made and documented by "

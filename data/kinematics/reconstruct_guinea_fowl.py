@@ -7,7 +7,7 @@ meleagris*) with leg joint angles from Henry, Ellerby & Marsh (2005, J. Exp. Bio
 interpolated with a cubic spline.  Those 15 points are not published, and no digitised
 joint-angle series of the jump is available.  This script makes a joint-angle set *of the
 same form* (15 knots, Henry et al.'s included angles, interpolated by the toolkit with a
-not-a-knot cubic spline) whose forward contact simulation (``avianid.simulate``: the
+not-a-knot cubic spline) whose forward contact simulation (``avianid.simulate.engine``: the
 paper's ground model with massless legs, the whole 1.42 kg on the body, body inertia of a
 slenderness-2 spheroid, no wings) shows what the paper reports for its trial (section 4.1,
 figs. 10-11; see ``TARGETS``), and it documents how.  The data file it writes says so in
@@ -98,10 +98,10 @@ if str(HERE.parent.parent) not in sys.path:  # run from a source checkout withou
 
 from avianid.conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, LEG_JOINTS, G  # noqa: E402
 from avianid.errors import AvianidError, InputError  # noqa: E402
-from avianid.io import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
-from avianid.kinematics import JointMotion, relative_to_anatomical  # noqa: E402
-from avianid.model import BirdModel, load_bird  # noqa: E402
-from avianid.simulate import SimulationResult, SimulationSettings, simulate  # noqa: E402
+from avianid.kinematics.files import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
+from avianid.kinematics.trajectory import JointMotion, relative_to_anatomical  # noqa: E402
+from avianid.model.bird import BirdModel, load_bird  # noqa: E402
+from avianid.simulate.engine import SimulationResult, SimulationSettings, simulate  # noqa: E402
 
 OUTPUT = HERE / "guinea_fowl_ground.csv"
 SPECIES = "guinea_fowl"

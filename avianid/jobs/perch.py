@@ -1,6 +1,6 @@
 """The perch take-off job: inverse dynamics of a gripping bird, its stability, a summary.
 
-The foot is held on the perch at the TMT joint; :func:`avianid.inverse.support_reactions`
+The foot is held on the perch at the TMT joint; :func:`avianid.dynamics.inverse.support_reactions`
 gives the gripping force (F_x, F_y) and torque M about the contact.  Stability follows the
 paper's fig. 8b: the CoP is drawn at the contact (the grip reacts the couple), so the
 torque-shifted window is the acceleration direction itself and the zero-torque window is
@@ -14,13 +14,16 @@ model because the real toes begin to disengage (section 4.1, fig. 9 greyed regio
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
-from . import stability
-from .errors import InputError
-from .inverse import Reactions, support_reactions
-from .model import BirdModel
+from .. import stability
+from ..dynamics.inverse import Reactions, support_reactions
+from ..errors import InputError
+from ..model.bird import BirdModel
+from ..model.morphology import Morphology
+from .inputs import DEFAULT_SPECIES, ModelOptions, job_bird, job_trial
 
 VALID_T_OVER_T = 0.7
 """End of the perch model's trusted region, as a fraction of the toe-off time T."""
@@ -101,13 +104,13 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None) 
 
     ``bird``: ground-kind model (its root is held at the perch); ``trajectory``: sampled
     kinematics (t, q, v, a, joint_names) covering the model's joints.  ``aero``: optional
-    :class:`avianid.aero.WingAeroParams`; the support then also balances the wings'
+    :class:`avianid.dynamics.aero.WingAeroParams`; the support then also balances the wings'
     blade-element forces (exact: RNEA is linear in external forces).  The CoM
     acceleration and T_B stay the kinematic ones; the windows use the support force.
     """
     reactions = support_reactions(bird, trajectory, toe_off_time_s=toe_off_time_s)
     if aero is not None:
-        from .aero import aero_support_wrench
+        from ..dynamics.aero import aero_support_wrench
 
         d = aero_support_wrench(bird, trajectory, aero)
         reactions = replace(reactions, force_world=reactions.force_world + d[:, :2],
@@ -115,3 +118,81 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None) 
     windows = perch_windows(reactions)
     return PerchResult(bird=bird, trajectory=trajectory, reactions=reactions, windows=windows,
                        summary=summarise(reactions, windows))
+
+
+# ---------------------------------------------------------------------------------------
+# The job as every caller runs it (CLI, sweeps, notebooks)
+# ---------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PerchOptions:
+    """One perch job.
+
+    kinematics: bundled trial name or kinematics file; None: the bundled dove trial.
+    species: bundled species name, TOML path, or a :class:`avianid.model.morphology.Morphology`.
+    model: how the bird model is built.
+    cutoff_hz: smoothing cut-off for 'sampling: dense' kinematics [Hz].
+    toe_off_time_s: toe-off time T [s]; None: the file's ``toe_off_time_s``.
+    sample_step_s: time step of the inverse dynamics [s].
+    aero: add the wings' blade-element aerodynamics (still air); needs wings.
+    compare_without_wings: with wings, also run the wingless model (the wings' effect).
+    """
+
+    kinematics: str | Path | None = None
+    species: str | Path | Morphology = DEFAULT_SPECIES["perch"]
+    model: ModelOptions = ModelOptions()
+    cutoff_hz: float | None = None
+    toe_off_time_s: float | None = None
+    sample_step_s: float = 1e-3
+    aero: bool = False
+    compare_without_wings: bool = True
+
+
+@dataclass(frozen=True)
+class PerchJob:
+    """What one perch job gives: ``info`` (the JSON summary, ``run.json``), the result and,
+    with wings, the wingless comparison."""
+
+    options: PerchOptions
+    info: dict
+    result: PerchResult
+    without_wings: PerchResult | None
+
+
+def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
+    """Run one perch job: model, trial, inverse dynamics, windows, summary."""
+    opts = options.model
+    if options.aero and not opts.wings:
+        raise InputError("aerodynamics needs the wings: drop --no-wings (or --aero)",
+                         field="--aero")
+    bird = job_bird(options.species, opts)
+    trial = job_trial("perch", options.kinematics, bird, wings=opts.wings,
+                      cutoff_hz=options.cutoff_hz)
+    T = options.toe_off_time_s or trial.toe_off_time_s
+    if not T:
+        raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
+                         "or pass --toe-off-time", source=str(trial.path), field="toe_off_time_s")
+    traj = trial.sample(dt=options.sample_step_s)
+    aero = None
+    if options.aero:
+        from ..dynamics.aero import WingAeroParams
+
+        aero = WingAeroParams()
+    result = run_perch(bird, traj, T, aero=aero)
+    no_wings = None
+    if opts.wings and options.compare_without_wings:
+        bird_nw = job_bird(options.species, replace(opts, wings=False))
+        no_wings = run_perch(bird_nw, traj, T)
+    s = dict(result.summary)
+    info = {"job": "perch", "species": bird.morphology.name, "kinematics": str(trial.path),
+            "reconstructed": trial.reconstructed, "wings": opts.wings,
+            "aero": aero is not None, "model_options": opts.to_dict(), **s}
+    if no_wings is not None:
+        sn = no_wings.summary
+        info["without_wings"] = sn
+        info["wing_effect_peak_vertical_force"] = (s["peak_vertical_force_over_weight"]
+                                                   / sn["peak_vertical_force_over_weight"] - 1)
+        info["wing_effect_peak_grip_torque"] = (s["peak_grip_torque_normalised"]
+                                                / sn["peak_grip_torque_normalised"] - 1)
+    return PerchJob(options=options, info=info, result=result, without_wings=no_wings)

@@ -10,7 +10,7 @@ The generated tree (frames and signs: ``avianid.conventions``)::
 
 Articulated foot (``ModelVariant(foot="articulated")``, GitHub issue 8): the functional
 foot as three segments joined by passive joints (their springs are simulation parameters,
-:class:`avianid.actuation.PassiveJoint`)::
+:class:`avianid.dynamics.actuation.PassiveJoint`)::
 
     foot (proximal digit III, TMT joint -> interphalangeal joint; the root link)
       ├ ─toe_hallux→ hallux        (at the TMT joint)       ├ rear_toe (its tip)
@@ -37,11 +37,10 @@ from pathlib import Path
 import numpy as np
 import yourdfpy as yd
 
-from . import conventions as cv
-from .errors import InputError
+from .. import conventions as cv
+from .._paths import URDF_DIR
+from ..errors import InputError
 from .morphology import Morphology
-
-URDF_DIR = Path(__file__).resolve().parent.parent / "urdf"
 
 FOOT_MODELS: tuple[str, ...] = ("rigid", "articulated")
 FRAME_MID_TOE = "mid_toe"

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import InputError
+from ..errors import InputError
 
 EVENT_KINDS: tuple[str, ...] = (
     "toe_off",

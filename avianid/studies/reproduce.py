@@ -19,12 +19,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .conventions import G
-from .ground import GroundResult, run_ground
-from .model import build_model, load_bird
-from .perch import run_perch
-from .simulate import SimulationSettings
-from .trials import DEFAULT_TRIALS, load_trial
+from ..conventions import G
+from ..jobs.ground import GroundResult, run_ground
+from ..jobs.perch import run_perch
+from ..kinematics.trials import DEFAULT_TRIALS, load_trial
+from ..model.bird import build_model, load_bird
+from ..simulate.engine import SimulationSettings
 
 STIFFNESSES = ("soft", "firm", "hard")
 FRAME_GF_S = 0.02
@@ -81,7 +81,7 @@ def _near(x, target, tol):
 
 # ----------------------------------------------------------------------------------- steps
 def stability_map_rows(rep: Reproduction):
-    from .stability import stability_map
+    from ..stability import stability_map
 
     z = stability_map(1.0, 0.0, [90.0, 45.0])
     up, down = stability_map(1.0, 0.5, [45.0]), stability_map(1.0, -0.5, [45.0])
@@ -101,7 +101,7 @@ def stability_map_rows(rep: Reproduction):
 
 
 def analytic_rows(rep: Reproduction):
-    from .analytic import (
+    from ..analytic import (
         fig3_cases,
         fig6_cases,
         massless_leg_jump,
@@ -109,8 +109,8 @@ def analytic_rows(rep: Reproduction):
         spring_leg_jump,
         spring_stutter_case,
     )
-    from .simulate import simulate
-    from .toy_jumper import ToyJumper, analytic_tipping_time, figure_6_motion, toy_jumper_urdf_string
+    from ..model.toy_jumper import ToyJumper, analytic_tipping_time, figure_6_motion, toy_jumper_urdf_string
+    from ..simulate.engine import simulate
 
     cases = fig3_cases()
     jumps = {k: massless_leg_jump(p, 1.0, 0.2) for k, p in cases.items()}
@@ -160,7 +160,7 @@ def analytic_rows(rep: Reproduction):
 
 
 def dove_rows(rep: Reproduction, sample_step: float = 1e-3):
-    from .aero import WingAeroParams
+    from ..dynamics.aero import WingAeroParams
 
     bird_w = load_bird("diamond_dove", "ground", wings=True)
     bird_n = load_bird("diamond_dove", "ground", wings=False)
@@ -457,7 +457,7 @@ def modulation_rows(rep: Reproduction, bird, trial):
 
 COMPLIANCE_JOINT_STIFFNESS_OVER_MGL = (1000.0, 100.0, 20.0, 10.0)
 """Series-elastic stiffnesses of the REPORT's issue-8 rows, / (m g L_max); the bundled sweep
-``joint_compliance`` and :func:`avianid.compliance.joint_compliance_experiment` go wider."""
+``joint_compliance`` and :func:`avianid.studies.joint_compliance.joint_compliance_experiment` go wider."""
 COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD = (4000.0, 40.0, 4.0)
 COMPLIANCE_PD_GAINS_N_M_PER_RAD = (1e2, 1e3, 3e3, 1e4, 1e5, 1e6)
 
@@ -465,7 +465,7 @@ COMPLIANCE_PD_GAINS_N_M_PER_RAD = (1e2, 1e3, 3e3, 1e4, 1e5, 1e6)
 def compliance_rows(rep: Reproduction):
     """Beyond the paper (GitHub issue 8): PD and series-elastic joints, articulated foot, on
     the bundled guinea fowl trial, firm ground (adaptive integrator)."""
-    from .compliance import joint_compliance_experiment, pd_convergence_study
+    from .joint_compliance import joint_compliance_experiment, pd_convergence_study
 
     sec = "beyond the paper: joint actuation and an articulated foot (sec. 3, 4.1, 5), guinea fowl, firm"
     pd = pd_convergence_study(DEFAULT_TRIALS["ground"], gains_n_m_per_rad=COMPLIANCE_PD_GAINS_N_M_PER_RAD,

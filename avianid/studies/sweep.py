@@ -67,16 +67,14 @@ from itertools import product
 from pathlib import Path
 from typing import Any
 
-from .errors import AvianidError, InputError, UnknownNameError
+from ..errors import AvianidError, InputError, UnknownNameError
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
 
-DATA_DIR = Path(__file__).resolve().parent.parent / "data"
-SWEEPS_DIR = DATA_DIR / "sweeps"
-KINEMATICS_DIR = DATA_DIR / "kinematics"
+from .._paths import KINEMATICS_DIR, SWEEPS_DIR
 
 CASE_FORMAT = "avianid-sweep-case/1"
 JOB_NAMES = ("perch", "ground")
@@ -157,7 +155,7 @@ class Parameter:
                 raise bad(f"must be true or false, got {type(value).__name__} {value!r}")
             return value
         if kind == "stiffness":
-            from .contact import contact_stiffness
+            from ..dynamics.contact import contact_stiffness
 
             if isinstance(value, bool) or not isinstance(value, str | int | float):
                 raise bad(f"must be a preset name or a number [N/m], got {value!r}")
@@ -174,7 +172,7 @@ class Parameter:
                 raise bad(f"must be one of {', '.join(map(str, self.choices))}, got {value!r}")
             return value
         if kind == "species":
-            from .morphology import available_species
+            from ..model.morphology import available_species
 
             if value.endswith(".toml"):
                 return _existing_path(value, base_dir, bad)
@@ -246,13 +244,13 @@ _PARAMETER_LIST = (
     Parameter("tmt_rate_scale", "float", _BOTH,
               "kinematic modulation: TMT extension rate factor in the final phase "
               "(paper section 4.2)", default=1.0, positive=True, high=10.0,
-              requires="avianid.modulation:scale_tmt_rate"),
+              requires="avianid.studies.modulation:scale_tmt_rate"),
     Parameter("tmt_drop_scale", "float", _BOTH,
               "kinematic modulation: depth factor of the early TMT drop (paper section 4.2)",
               default=1.0, positive=True, high=10.0,
-              requires="avianid.modulation:deepen_tmt_drop"),
+              requires="avianid.studies.modulation:deepen_tmt_drop"),
     Parameter("aerodynamics", "bool", _BOTH,
-              "add the blade-element wing aerodynamic forces (avianid.aero, default wing "
+              "add the blade-element wing aerodynamic forces (avianid.dynamics.aero, default wing "
               "parameters) to the perch reactions or, as external forces, to the ground "
               "simulation; needs wings", default=False),
     Parameter("stiffness", "stiffness", ("ground",),
@@ -266,7 +264,7 @@ _PARAMETER_LIST = (
     Parameter("t_end_s", "float", ("ground",),
               "end of the simulated span (default: the end of the kinematics)", unit="s",
               positive=True),
-    # joint actuation and the foot model (GitHub issue 8; avianid.actuation)
+    # joint actuation and the foot model (GitHub issue 8; avianid.dynamics.actuation)
     Parameter("actuation", "str", ("ground",),
               "'kinematic' (joints follow the kinematics exactly, the paper's), 'pd' "
               "(PD tracking, full forward dynamics) or 'elastic' (series-elastic joints)",
@@ -353,7 +351,7 @@ def case_id(job: str, params: Mapping[str, Any],
 
 def _input_file(kind: str, value: str) -> Path | None:
     """The file a species or kinematics value names (None for the synthetic trial)."""
-    from .morphology import SPECIES_DIR
+    from ..model.morphology import SPECIES_DIR
 
     if kind == "species":
         return Path(value) if value.endswith(".toml") else SPECIES_DIR / f"{value}.toml"
@@ -363,7 +361,7 @@ def _input_file(kind: str, value: str) -> Path | None:
 def _check_wing_columns(cases, source: str) -> None:
     """A model with wings needs wing kinematics (wing columns, or the x_wing_* parameters
     of the sinusoidal wing model): check each kinematics file once, now."""
-    from .trials import load_trial
+    from ..kinematics.trials import load_trial
 
     for name in sorted({c.params["kinematics"] for c in cases if c.params["wings"]}):
         if name == SYNTHETIC:
@@ -544,7 +542,7 @@ def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
                              f"{p.requires.replace(':', '.')}); use the default "
                              f"{p.default_for(job)!r}", source=source, field=name)
     if job == "ground" and _ground_api() is None:
-        raise InputError("the ground job needs avianid.simulate, which this version does not "
+        raise InputError("the ground job needs avianid.simulate.engine, which this version does not "
                          "provide yet", source=source, field="job", value=job)
 
     defaults = {p.name: p.default_for(job) for p in accepted.values()}
@@ -615,9 +613,9 @@ def synthetic_motion(job: str = "perch"):
     """
     import numpy as np
 
-    from .conventions import LEG_JOINTS
-    from .kinematics import JointMotion
-    from .wing import WingKinematicsParams, wing_motion
+    from ..conventions import LEG_JOINTS
+    from ..kinematics.trajectory import JointMotion
+    from ..kinematics.wing import WingKinematicsParams, wing_motion
 
     start, end, duration, span = _SYNTHETIC[job]
     q0 = np.array([start[j] for j in LEG_JOINTS])
@@ -642,7 +640,7 @@ def _kinematics_file(name: str) -> Path:
 
 
 def _morphology(params: Mapping[str, Any]):
-    from .morphology import load_species
+    from ..model.morphology import load_species
 
     morph = load_species(params["species"])
     s, k = params["geometric_scale"], params["mass_scale"]
@@ -652,7 +650,7 @@ def _morphology(params: Mapping[str, Any]):
 
 
 def _bird(params: Mapping[str, Any]):
-    from .model import load_bird
+    from ..model.bird import load_bird
 
     return load_bird(_morphology(params), "ground", wings=params["wings"],
                      massive_legs=params["massive_legs"], slenderness=params["slenderness"],
@@ -662,7 +660,7 @@ def _bird(params: Mapping[str, Any]):
 def _motion(job: str, params: Mapping[str, Any]):
     """(JointMotion, toe-off time from the file or None) of the case's kinematics, with the
     kinematic modulations applied."""
-    from .trials import load_trial
+    from ..kinematics.trials import load_trial
 
     if params["kinematics"] == SYNTHETIC:
         motion, toe_off = synthetic_motion(job), SYNTHETIC_TOE_OFF_S
@@ -677,10 +675,10 @@ def _motion(job: str, params: Mapping[str, Any]):
 
 
 def perch_case_result(params: Mapping[str, Any]):
-    """The :class:`avianid.perch.PerchResult` of one perch case (full time series)."""
+    """The :class:`avianid.jobs.perch.PerchResult` of one perch case (full time series)."""
     import numpy as np
 
-    from .perch import PerchResult, perch_windows, run_perch, summarise
+    from ..jobs.perch import PerchResult, perch_windows, run_perch, summarise
 
     bird = _bird(params)
     motion, toe_off = _motion("perch", params)
@@ -692,12 +690,12 @@ def perch_case_result(params: Mapping[str, Any]):
     if not params["aerodynamics"]:
         return run_perch(bird, traj, toe_off)
     # RNEA is linear in the external forces, so the aerodynamic change of the support
-    # reaction simply adds (avianid.aero.aero_support_wrench).  The joint torques are not
+    # reaction simply adds (avianid.dynamics.aero.aero_support_wrench).  The joint torques are not
     # recomputed with the aerodynamic loads: NaN rather than a wrong number.
     from dataclasses import replace
 
-    from .aero import WingAeroParams, aero_support_wrench
-    from .inverse import support_reactions
+    from ..dynamics.aero import WingAeroParams, aero_support_wrench
+    from ..dynamics.inverse import support_reactions
 
     r = support_reactions(bird, traj, toe_off_time_s=toe_off)
     dw = aero_support_wrench(bird, traj, WingAeroParams())
@@ -711,7 +709,7 @@ def perch_case_result(params: Mapping[str, Any]):
 
 def run_perch_case(params: Mapping[str, Any]) -> dict[str, float]:
     """Perch job of one case: the perch summary (normalised reactions, windows; see
-    :func:`avianid.perch.summarise`) plus the model's total mass [kg] and L_max [m]."""
+    :func:`avianid.jobs.perch.summarise`) plus the model's total mass [kg] and L_max [m]."""
     res = perch_case_result(params)
     out = {k: float(v) for k, v in res.summary.items()}
     out["total_mass_kg"] = float(res.bird.total_mass_kg)
@@ -720,13 +718,13 @@ def run_perch_case(params: Mapping[str, Any]) -> dict[str, float]:
 
 
 def _ground_api():
-    """avianid.simulate's entry point, or None while the module does not exist."""
-    return _resolve_hook("avianid.simulate:simulate")
+    """avianid.simulate.engine's entry point, or None while the module does not exist."""
+    return _resolve_hook("avianid.simulate.engine:simulate")
 
 
 def ground_case_result(params: Mapping[str, Any]):
-    """The :class:`avianid.simulate.SimulationResult` of one ground case."""
-    from .simulate import SimulationSettings, simulate
+    """The :class:`avianid.simulate.engine.SimulationResult` of one ground case."""
+    from ..simulate.engine import SimulationSettings, simulate
 
     bird = _bird(params)
     motion, _ = _motion("ground", params)
@@ -734,8 +732,8 @@ def ground_case_result(params: Mapping[str, Any]):
                                   t_end_s=params["t_end_s"])
     extra = _actuation_options(params)
     if params["aerodynamics"]:
-        from .aero import WingAeroParams
-        from .ground import run_ground
+        from ..dynamics.aero import WingAeroParams
+        from ..jobs.ground import run_ground
 
         return run_ground(bird, motion, params["stiffness"], settings, aero=WingAeroParams(),
                           **extra).simulation
@@ -744,7 +742,7 @@ def ground_case_result(params: Mapping[str, Any]):
 
 def _actuation_options(params: Mapping[str, Any]) -> dict:
     """simulate() keywords for the actuation and foot parameters (none for the defaults)."""
-    from .ground import simulation_options
+    from ..jobs.ground import simulation_options
 
     return simulation_options(params["actuation"], joint_stiffness=params["joint_stiffness"],
                               joint_damping=params["joint_damping"],
@@ -800,7 +798,7 @@ def run_case(job: str, params: Mapping[str, Any], cid: str = "") -> dict:
         record = {"status": "error", "outputs": None,
                   "error": {"type": type(err).__name__, "message": str(err),
                             "traceback": traceback.format_exc()}}
-    from . import __version__
+    from .. import __version__
 
     return {"format": CASE_FORMAT, "id": cid, "job": job,
             "params": dict(params), **record,
@@ -1241,7 +1239,7 @@ def bench_sweep(n_cases: int = 16, workers: Iterable[int] = (1, 2), *,
 
 
 # ---------------------------------------------------------------------------------------
-# Command line (``python -m avianid.sweep``; the ``avianid sweep`` subcommand calls the same)
+# Command line (``python -m avianid.studies.sweep``; the ``avianid sweep`` subcommand calls the same)
 # ---------------------------------------------------------------------------------------
 
 def add_arguments(parser) -> None:
@@ -1268,7 +1266,7 @@ def run_from_args(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     import argparse
 
-    parser = argparse.ArgumentParser(prog="python -m avianid.sweep",
+    parser = argparse.ArgumentParser(prog="python -m avianid.studies.sweep",
                                      description="run a parameter sweep",
                                      epilog=parameters_text(),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -29,9 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .conventions import ALL_WING_JOINTS, WING_JOINTS, WING_SIDES
-from .errors import InputError
-from .kinematics import JointMotion
+from ..conventions import ALL_WING_JOINTS, WING_JOINTS, WING_SIDES
+from ..errors import InputError
+from .trajectory import JointMotion
 
 __all__ = ["WingKinematicsParams", "wing_motion", "wing_pose"]
 

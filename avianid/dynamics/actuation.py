@@ -3,7 +3,7 @@
 The paper drives every leg joint kinematically ("motion actuators", section 3) and blames
 the simulated stutter and force spikes on those rigid joints (sections 3, 4.1, 5).  This
 module holds the alternatives as parameters and pure torque laws; the integration is in
-:mod:`avianid.simulate` (``simulate(..., actuation=..., passive_joints=...)``).
+:mod:`avianid.simulate.engine` (``simulate(..., actuation=..., passive_joints=...)``).
 
 Modes (:class:`Actuation`), per run:
 
@@ -56,7 +56,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError, UnknownNameError
+from ..errors import InputError, UnknownNameError
 
 ACTUATION_MODES: tuple[str, ...] = ("kinematic", "pd", "elastic")
 

@@ -6,7 +6,7 @@ driven joints and a single rigid toe.  :func:`joint_compliance_experiment` runs,
 trial and one ground:
 
 * the rigid reference (kinematic joints, rigid foot: the paper's model);
-* series-elastic leg joints (:class:`avianid.actuation.Actuation` "elastic", one
+* series-elastic leg joints (:class:`avianid.dynamics.actuation.Actuation` "elastic", one
   stiffness for every leg joint) from stiff to soft, as plain springs ("sagging": the
   crouch also gives under the static load, so the posture changes) and pre-tensioned by
   the fixed-foot inverse dynamics ("preloaded": the same compliance without the sag), so
@@ -37,9 +37,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .actuation import Actuation
-from .conventions import G
-from .errors import AvianidError, UnknownNameError
+from ..conventions import G
+from ..dynamics.actuation import Actuation
+from ..errors import AvianidError, UnknownNameError
 
 DEFAULT_JOINT_STIFFNESS_OVER_MGL: tuple[float, ...] = (1e3, 200.0, 100.0, 50.0, 20.0, 10.0, 5.0, 2.0)
 """Series-elastic stiffnesses swept, / (m g L_max), stiff to soft."""
@@ -56,8 +56,8 @@ same compliance, no sag)."""
 def _motion(kinematics, cutoff_hz: float | None):
     """(motion, description) of a trial name / path, "synthetic" or a motion object; leg
     joints only (the experiment's models have no wings)."""
+    from ..kinematics.trials import load_trial
     from .sweep import SYNTHETIC, synthetic_motion
-    from .trials import load_trial
 
     if hasattr(kinematics, "evaluate"):
         return kinematics, "<motion object>"
@@ -68,7 +68,7 @@ def _motion(kinematics, cutoff_hz: float | None):
 
 
 def run_metrics(result, *, rigid=None) -> dict:
-    """The experiment's figures of one :class:`avianid.simulate.SimulationResult` (module
+    """The experiment's figures of one :class:`avianid.simulate.engine.SimulationResult` (module
     docstring); with ``rigid`` (the reference result) also the take-off changes."""
     s = result.summary
     weight = result.total_mass_kg * G
@@ -150,7 +150,7 @@ def joint_compliance_experiment(
     running both separates compliance from a changed posture.  A run that fails is
     reported with its error instead of its figures.  keep_results: also return the
     SimulationResult objects under "_results" (not JSON; for plots).  armature_kg_m2:
-    rotor inertia of every free joint (default: :mod:`avianid.actuation`'s 1e-3 m r^2; a
+    rotor inertia of every free joint (default: :mod:`avianid.dynamics.actuation`'s 1e-3 m r^2; a
     larger one lets runs finish where a nearly massless foot grazing the ground makes the
     contact mode chatter).
 
@@ -158,9 +158,9 @@ def joint_compliance_experiment(
     stiffness and the figures or "error"), "articulated_foot" (likewise per foot
     stiffness) and "findings" (:func:`summarise_findings`).
     """
-    from .model import load_bird
-    from .simulate import SimulationSettings, articulated_foot_joints, simulate
-    from .urdf import ARTICULATED_FOOT_CONTACTS
+    from ..model.bird import load_bird
+    from ..model.urdf import ARTICULATED_FOOT_CONTACTS
+    from ..simulate.engine import SimulationSettings, articulated_foot_joints, simulate
 
     for v in spring_variants:
         if v not in SPRING_VARIANTS:
@@ -329,8 +329,8 @@ def pd_convergence_study(
     paper's < 0.2 % / < 0.1 deg -- and "monotonic": whether |speed change| and |angle
     change| fall at every step of the sweep, per feed-forward setting.
     """
-    from .model import load_bird
-    from .simulate import SimulationSettings, simulate
+    from ..model.bird import load_bird
+    from ..simulate.engine import SimulationSettings, simulate
 
     motion, source = _motion(kinematics, cutoff_hz)
     settings = SimulationSettings(integrator=integrator, t_end_s=t_end_s)

@@ -1,6 +1,6 @@
 """Quasi-steady blade-element aerodynamics of the wings (paper section 3, footnote 5).
 
-Each wing segment (humerus, forearm, hand; ``avianid.urdf``) is cut into strips along its
+Each wing segment (humerus, forearm, hand; ``avianid.model.urdf``) is cut into strips along its
 span.  Every strip is a 2-D aerofoil section that sees the local air velocity
 
     u = wind - v_strip            (world frame; still air unless a wind is given)
@@ -69,9 +69,9 @@ import numpy as np
 import pinocchio as pin
 from scipy.special import expit
 
-from .conventions import WING_SEGMENTS, WING_SIDES
-from .errors import InputError
-from .model import BirdModel
+from ..conventions import WING_SEGMENTS, WING_SIDES
+from ..errors import InputError
+from ..model.bird import BirdModel
 
 __all__ = [
     "ISA_SEA_LEVEL_DENSITY",
@@ -203,7 +203,7 @@ def strip_forces(strip_velocities_world: np.ndarray, chord_dirs_world: np.ndarra
     chord_dirs_world: (k, 3) unit chord directions, trailing edge -> leading edge.
     span_dirs_world: (k, 3) unit span directions, orthogonal to the chord and oriented so
         that span x chord is the upper-surface normal (for the wing links of
-        ``avianid.urdf`` this is the link's +z axis on both sides: root -> tip on the left
+        ``avianid.model.urdf`` this is the link's +z axis on both sides: root -> tip on the left
         wing, tip -> root on the right).
     chords: (k,) chord lengths [m]; widths: (k,) spanwise strip widths ds [m].
 
@@ -447,7 +447,7 @@ def aero_support_wrench(bird: BirdModel, trajectory, params: WingAeroParams, *,
     """Change of the perch (support) reaction due to wing aerodynamics, (n, 3):
     (F_x [N], F_y [N], M_z [N m] about the contact, positive nose-up) per sample.
 
-    Same set-up as :func:`avianid.inverse.support_reactions` (ground-kind model, root held
+    Same set-up as :func:`avianid.dynamics.inverse.support_reactions` (ground-kind model, root held
     still at ``contact_pose``), so ``support_reactions(...).force_world + out[:, :2]`` and
     ``.moment_contact + out[:, 2]`` are the reactions with aerodynamics.  Exact, because
     RNEA is linear in the external forces: the support must supply minus the aerodynamic

@@ -1,7 +1,7 @@
 """Joint kinematics: angle conventions, time-continuous joint motion and sampled trajectories.
 
 Everything here works in SI units (s, rad, m) on numpy arrays; reading and writing files is
-:mod:`avianid.io`'s job.  Four concepts live here because each is a few lines on top of the
+:mod:`avianid.kinematics.files`'s job.  Four concepts live here because each is a few lines on top of the
 previous one:
 
 * :class:`Trajectory` - samples ``t, q, v, a`` of named joints (the result every dynamics
@@ -29,8 +29,8 @@ import scipy.interpolate as si
 import scipy.linalg as sl
 import scipy.sparse as sp
 
-from .conventions import ALL_WING_JOINTS, LEG_JOINTS, LEG_SEGMENTS
-from .errors import InputError, UnknownNameError
+from ..conventions import ALL_WING_JOINTS, LEG_JOINTS, LEG_SEGMENTS
+from ..errors import InputError, UnknownNameError
 
 __all__ = [
     "ABSOLUTE_SEGMENTS",

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..stability import StabilityWindows, center_of_pressure_from_wrench
 from .ground import GroundResult
 from .perch import PerchResult
-from .stability import StabilityWindows, center_of_pressure_from_wrench
 
 
 def _window_columns(w: StabilityWindows) -> dict[str, np.ndarray]:

@@ -8,7 +8,7 @@ Two kinds of model from one URDF:
   ``root_joint`` giving q[:3] = (x, y, pitch) of the foot frame origin (the TMT joint) in
   the world, with world-frame translation velocities.  With the root held at zero its
   generalised force is the wrench (F_x, F_y, M_z about the TMT joint) that the support
-  must supply, which is how :mod:`avianid.inverse` computes perch reactions.
+  must supply, which is how :mod:`avianid.dynamics.inverse` computes perch reactions.
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from . import conventions as cv
-from .errors import InputError, UnknownNameError
+from .. import conventions as cv
+from ..errors import InputError, UnknownNameError
 from .morphology import Morphology, load_species
 from .urdf import FRAME_MID_TOE, ModelVariant, urdf_string
 
@@ -148,11 +148,11 @@ def load_bird(species: str | Path | Morphology = "guinea_fowl", kind: str = "gro
     """Load a species' perch or ground model, generated from its morphology.
 
     ``species``: a bundled species name, a path to a species TOML, or a Morphology.
-    Options as :class:`avianid.urdf.ModelVariant` (massless legs, the species'
+    Options as :class:`avianid.model.urdf.ModelVariant` (massless legs, the species'
     slenderness and a rigid foot by default, as in the paper).  ``foot="articulated"``
     gives the foot passive ``toe_hallux`` and ``toe_ip`` joints and a ``mid_toe`` contact
     frame; simulate it with passive joints for them
-    (:func:`avianid.simulate.articulated_foot_joints`).
+    (:func:`avianid.simulate.engine.articulated_foot_joints`).
     """
     morph = species if isinstance(species, Morphology) else load_species(species)
     variant = ModelVariant(wings=wings, massive_legs=massive_legs, slenderness=slenderness,

@@ -24,14 +24,14 @@ import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from .errors import MorphologyError, UnknownNameError
+from ..errors import MorphologyError, UnknownNameError
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
 
-SPECIES_DIR = Path(__file__).resolve().parent.parent / "data" / "species"
+from .._paths import SPECIES_DIR
 
 # (section, key, unit, rule) — rule: "pos" > 0, "neg" < 0, "frac" in [0, 1], "any".
 _SCHEMA: tuple[tuple[str, str, str, str], ...] = (

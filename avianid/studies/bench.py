@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import time
 
-from .ground import run_ground
-from .inverse import support_reactions
-from .model import load_bird
-from .simulate import SimulationSettings
-from .trials import DEFAULT_TRIALS, load_trial
+from ..dynamics.inverse import support_reactions
+from ..jobs.ground import run_ground
+from ..kinematics.trials import DEFAULT_TRIALS, load_trial
+from ..model.bird import load_bird
+from ..simulate.engine import SimulationSettings
 
 
 def _best(fn, repeats: int):
@@ -65,9 +65,9 @@ def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dic
 
 
 def bench_dynamic(repeats: int = 1, trial: str = DEFAULT_TRIALS["ground"]) -> dict:
-    from .actuation import Actuation
-    from .conventions import G
-    from .ground import simulation_options
+    from ..conventions import G
+    from ..dynamics.actuation import Actuation
+    from ..jobs.ground import simulation_options
 
     bird = load_bird("guinea_fowl", "ground", wings=False)
     foot = load_bird("guinea_fowl", "ground", wings=False, foot="articulated")

@@ -1,8 +1,8 @@
 """Bundled trials and user kinematics files -> the motion a job runs on.
 
-A trial is a kinematics file (``avianid.io`` format) plus what the jobs need from its
+A trial is a kinematics file (``avianid.kinematics.files`` format) plus what the jobs need from its
 metadata: the toe-off time T and, optionally, wing-kinematics parameters stored as
-``x_wing_<field>`` keys (the fields of :class:`avianid.wing.WingKinematicsParams`), which
+``x_wing_<field>`` keys (the fields of :class:`avianid.kinematics.wing.WingKinematicsParams`), which
 become the sinusoidal wing model stacked onto the leg motion.  Wing columns in the file
 itself are used as they are.
 
@@ -18,12 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .conventions import ALL_WING_JOINTS, LEG_JOINTS
-from .errors import InputError, UnknownNameError
-from .io import KinematicsFile, read_kinematics
-from .kinematics import JointMotion
-
-KINEMATICS_DIR = Path(__file__).resolve().parent.parent / "data" / "kinematics"
+from .._paths import KINEMATICS_DIR
+from ..conventions import ALL_WING_JOINTS, LEG_JOINTS
+from ..errors import InputError, UnknownNameError
+from .files import KinematicsFile, read_kinematics
+from .trajectory import JointMotion
 
 DEFAULT_TRIALS = {"perch": "diamond_dove_perch", "ground": "guinea_fowl_ground"}
 """The bundled trial each job runs when no file is given."""

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .conventions import G
-from .errors import InputError
-from .model import BirdModel
+from ..conventions import G
+from ..errors import InputError
+from ..model.bird import BirdModel
 
 
 @dataclass(frozen=True)

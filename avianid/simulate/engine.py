@@ -2,7 +2,7 @@
 
 The prescribed joint motion drives every non-root joint exactly; the planar root
 (x, y, theta) of the root link (the foot) is free and moves under gravity and the ground
-forces of the named contact frames (:mod:`avianid.contact`).  Any Pinocchio model whose
+forces of the named contact frames (:mod:`avianid.dynamics.contact`).  Any Pinocchio model whose
 first joint is a planar composite (PX, PY, RZ) works, not only the birds.
 
 Equations.  With joint accelerations prescribed, the root accelerations solve the root
@@ -30,7 +30,7 @@ and crossed within ``event_tolerance_s``, so no step straddles a force kink.
 
 Dynamic runs (GitHub issue 8: ``actuation`` "pd" / "elastic", or ``passive_joints`` such
 as the articulated foot's).  Every coordinate not prescribed is a state, driven by a
-torque law (:mod:`avianid.actuation`): full forward dynamics with Pinocchio's ABA and the
+torque law (:mod:`avianid.dynamics.actuation`): full forward dynamics with Pinocchio's ABA and the
 contact forces as external forces on their links, or, when some joints stay prescribed,
 the partition ``M_UU a_U = tau_U - rnea(q, v, [0_U, a_P], f_ext)_U`` (CRBA).  Free joints
 of massless segments get a small rotor inertia (``model.armature``, on a copy of the
@@ -57,7 +57,8 @@ from typing import Protocol
 import numpy as np
 import pinocchio as pin
 
-from .actuation import (
+from ..conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, ROOT_COORDINATES, G
+from ..dynamics.actuation import (
     DEFAULT_ARMATURE_OVER_MR2,
     Actuation,
     PassiveJoint,
@@ -67,16 +68,15 @@ from .actuation import (
     per_joint_values,
     tracking_error_summary,
 )
-from .contact import ContactLaw, SpringDamperContact, contact_stiffness
-from .conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, ROOT_COORDINATES, G
-from .errors import InputError, SimulationError, UnknownNameError
+from ..dynamics.contact import ContactLaw, SpringDamperContact, contact_stiffness
+from ..errors import InputError, SimulationError, UnknownNameError
 from .events import ContactTransition, Event, contact_timeline
 
 INTEGRATORS: tuple[str, ...] = ("rk4", "adaptive")
 
 
 class PrescribedMotion(Protocol):
-    """Joint motion that drives the model (e.g. ``avianid.kinematics.JointMotion``).
+    """Joint motion that drives the model (e.g. ``avianid.kinematics.trajectory.JointMotion``).
 
     ``evaluate(t)`` returns (q, v, a), each (len(t), len(joint_names)) [rad, rad/s,
     rad/s^2; m, m/s, m/s^2 for prismatic joints] for times t (n,) [s] in
@@ -103,7 +103,7 @@ class SimulationSettings:
 
     integrator:   "rk4" (fixed step, the paper's reference) or "adaptive" (Dormand-Prince
                   for kinematic runs; Radau IIA for dynamic runs, which are stiff: see
-                  :mod:`avianid.actuation` and ``simulate``).
+                  :mod:`avianid.dynamics.actuation` and ``simulate``).
     dt_s:         RK4 step [s] (paper: 1e-5).  Shortened slightly so it divides the span.
     rtol, atol:   adaptive error tolerances (relative; absolute in SI units of the state).
     max_step_s:   adaptive step ceiling [s].
@@ -184,7 +184,7 @@ class SimulationSummary:
     loaded episode (sampled at the output step) / toe length.  dynamics_evaluations counts
     every evaluation of the dynamics kernel by the integrator (event location included,
     the output pass not).  actuation: "kinematic", "pd" or "elastic"
-    (:mod:`avianid.actuation`); tracking_rms_deg / tracking_max_deg: RMS and largest
+    (:mod:`avianid.dynamics.actuation`); tracking_rms_deg / tracking_max_deg: RMS and largest
     |q_ref - q| over the driven joints and the output samples up to take-off (to the end
     without one) [deg]; 0 when every joint is prescribed.
     """
@@ -266,7 +266,7 @@ class SimulationResult:
     carries them and only the ground force decides tipping); foot_pitch (n,) root pitch
     [rad]; body_pitch (n,) pitch of the body frame [rad] (NaN without one).  events in time order; summary.
 
-    Dynamic runs (:mod:`avianid.actuation`) add: driven_joints (joints following the
+    Dynamic runs (:mod:`avianid.dynamics.actuation`) add: driven_joints (joints following the
     motion through a torque law) and tracking_error (n, n_driven) q_ref - q [rad];
     passive_joints (names); joint_torque (n, nq - 3) generalised force at every non-root
     joint [N m] (actuator, spring, or for prescribed joints the torque that makes them
@@ -790,7 +790,7 @@ def simulate(
     naming the time, if the state becomes non-finite, a contact sinks deeper than the
     allowed multiple of the toe length, or the kinetic energy runs away.
 
-    actuation (:class:`avianid.actuation.Actuation`, default kinematic): "pd" or
+    actuation (:class:`avianid.dynamics.actuation.Actuation`, default kinematic): "pd" or
     "elastic" make the joints of the motion follow it through a torque law, with full
     forward dynamics (ABA) of every free coordinate.  passive_joints: model joints not in
     the motion, held by spring-dampers (e.g. :func:`articulated_foot_joints`); with them
@@ -802,8 +802,8 @@ def simulate(
 
     external_forces: a callable ``f(q, v) -> sequence of model.njoints pin.Force``, entry i
     the force on joint i's link in joint i's LOCAL frame about its origin (as
-    ``pin.rnea``'s ``fext``; e.g. wing aerodynamics, :func:`avianid.aero.aero_external_forces`,
-    or ``avianid.ground.run_ground(..., aero=...)``).  The run is then dynamic (the
+    ``pin.rnea``'s ``fext``; e.g. wing aerodynamics, :func:`avianid.dynamics.aero.aero_external_forces`,
+    or ``avianid.jobs.ground.run_ground(..., aero=...)``).  The run is then dynamic (the
     partitioned equations with external forces; prescribed joints still follow the
     motion exactly), and com_acceleration includes these forces (grf stays the ground's).
     The static start ignores them (still air at rest gives no aerodynamic force).
@@ -811,11 +811,12 @@ def simulate(
     wall0 = _time.perf_counter()
     settings = SimulationSettings() if settings is None else settings
     if actuation is not None and not isinstance(actuation, Actuation):
-        raise InputError("must be an avianid.actuation.Actuation", field="actuation", value=actuation)
+        raise InputError("must be an avianid.dynamics.actuation.Actuation", field="actuation", value=actuation)
     passive_joints = tuple(passive_joints)
     for pj in passive_joints:
         if not isinstance(pj, PassiveJoint):
-            raise InputError("must be avianid.actuation.PassiveJoint objects", field="passive_joints", value=pj)
+            raise InputError("must be avianid.dynamics.actuation.PassiveJoint objects", field="passive_joints",
+                             value=pj)
     if external_forces is not None and not callable(external_forces):
         raise InputError("must be a callable f(q, v) -> list of pin.Force", field="external_forces",
                          value=external_forces)
@@ -1567,7 +1568,7 @@ class _Run:
 # --------------------------------------------------------------------------- dynamic modes
 #
 # Full forward dynamics of every free coordinate: the root, joints driven by a torque law
-# (avianid.actuation) and passive joints; prescribed joints, if any, keep their motion
+# (avianid.dynamics.actuation) and passive joints; prescribed joints, if any, keep their motion
 # exactly.  Pinocchio does the multibody side: ABA when nothing is prescribed, else the
 # partition M_UU a_U = tau_U - rnea(q, v, [0_U, a_P], f_ext)_U with CRBA.  Contact forces
 # enter as generalised forces for points on the root link and as external forces on
@@ -1584,7 +1585,7 @@ def articulated_foot_joints(
     guinea fowl's body weight on the distal digit (27.5 mm lever) bend it by ~0.1 rad;
     0.02 N m s/rad gives a 5 ms spring time constant.
     """
-    from .urdf import FOOT_JOINTS
+    from ..model.urdf import FOOT_JOINTS
 
     return tuple(PassiveJoint(n, stiffness_n_m_per_rad, damping_n_m_s_per_rad) for n in FOOT_JOINTS)
 

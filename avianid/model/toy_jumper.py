@@ -24,8 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 import yourdfpy
 
-from .conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, G
-from .errors import InputError, UnknownNameError
+from ..conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, G
+from ..errors import InputError, UnknownNameError
 
 TOY_JOINTS: tuple[str, ...] = ("ankle", "leg", "hip")
 """Joint names of the toy jumper, in chain order from the foot."""
@@ -218,7 +218,7 @@ class ToyJumperMotion:
     (a = acceleration_m_s2, beta = direction_rad from the foot's x axis, alpha =
     angular_acceleration_rad_s2, nose-up positive).  Joint angles: ankle = direction of
     the leg (ankle to hip) from the foot's x axis, leg = leg length [m], hip = psi -
-    ankle.  Implements :class:`avianid.simulate.PrescribedMotion`.
+    ankle.  Implements :class:`avianid.simulate.engine.PrescribedMotion`.
     """
 
     body_start_m: tuple[float, float] = (0.0, 0.15)

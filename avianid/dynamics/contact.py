@@ -9,7 +9,7 @@ The ground is the plane y = 0 of the world frame.  A contact point at world heig
 
 and receives the world force ``(f_t, f_n)`` [N] from the ground (f_t along +x, f_n along
 +y, upward).  A contact law is any object with the methods of :class:`ContactLaw`; the
-simulator (:mod:`avianid.simulate`) knows nothing else about it, so another law can be
+simulator (:mod:`avianid.simulate.engine`) knows nothing else about it, so another law can be
 dropped in.  The law may be non-smooth only where the penetration changes sign or the
 normal force switches between zero and positive: those are the switches the adaptive
 integrator locates as events.
@@ -39,7 +39,7 @@ import numbers
 from dataclasses import dataclass, replace
 from typing import Protocol, runtime_checkable
 
-from .errors import InputError, UnknownNameError
+from ..errors import InputError, UnknownNameError
 
 STIFFNESS_PRESETS_N_PER_M: dict[str, float] = {
     "soft": 2.0e3,  # compliant humanoid robot model (Dallali 2012), paper fig. 10a

@@ -8,7 +8,7 @@ The paper modifies the guinea fowl's TMT kinematics in two ways and reports two 
 
 This module provides the two modifications (:func:`scale_tmt_rate`,
 :func:`deepen_tmt_drop`, both ``(motion, factor) -> JointMotion`` with factor 1 meaning
-unchanged; :mod:`avianid.sweep` calls them for ``tmt_rate_scale`` / ``tmt_drop_scale``),
+unchanged; :mod:`avianid.studies.sweep` calls them for ``tmt_rate_scale`` / ``tmt_drop_scale``),
 the "analytical reasons" computed from the kinematics alone (:func:`flat_foot_prediction`:
 CoM acceleration and CoP with the foot held flat, the time a_y first reaches -g), and
 :func:`modulation_study`, which runs the ground simulation over a set of factors and
@@ -46,7 +46,7 @@ are their exact derivatives; every other joint is returned unchanged):
   phases of the modified motion are the same; the pose at t_start and from t_b on, and the
   final angle, are unchanged.
 
-Joint limits (default :data:`avianid.kinematics.DEFAULT_LIMITS`, tmt in [0, pi]) are
+Joint limits (default :data:`avianid.kinematics.trajectory.DEFAULT_LIMITS`, tmt in [0, pi]) are
 checked on the modified angle; a factor that leaves them is an :class:`InputError` that
 names the largest factor that stays within them.
 
@@ -89,9 +89,9 @@ import numpy as np
 from scipy.integrate import trapezoid
 from scipy.optimize import brentq
 
-from .conventions import G
-from .errors import InputError, SimulationError, UnknownNameError
-from .kinematics import DEFAULT_LIMITS, LIMIT_TOLERANCE_RAD, JointMotion
+from ..conventions import G
+from ..errors import InputError, SimulationError, UnknownNameError
+from ..kinematics.trajectory import DEFAULT_LIMITS, LIMIT_TOLERANCE_RAD, JointMotion
 
 __all__ = [
     "DEFAULT_BLEND_FRACTION",
@@ -512,7 +512,7 @@ class FlatFootPrediction:
     """What the joint kinematics alone predict with the foot held flat on rigid ground.
 
     The foot frame is the world frame (TMT joint at the origin, toes on y = 0); the
-    support is the inverse-dynamics reaction (:func:`avianid.inverse.support_reactions`).
+    support is the inverse-dynamics reaction (:func:`avianid.dynamics.inverse.support_reactions`).
 
     t: (n,) [s].  com_position_world, com_acceleration_world: (n, 2) whole-body CoM [m,
     m/s^2].  force_world: (n, 2) ground force on the bird [N]; moment_origin: (n,) its
@@ -572,7 +572,7 @@ def impulse_cop(t: np.ndarray, force_y: np.ndarray, moment_z: np.ndarray, t_from
 
 def _toe_positions(bird) -> tuple[float, float]:
     """x [m] of the rear and front toe frames in the foot (root) frame."""
-    from .conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE
+    from ..conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE
 
     model = bird.model
     out = []
@@ -591,13 +591,13 @@ def flat_foot_prediction(bird, motion: JointMotion, *, step_s: float = 1e-4,
                          t_end_s: float | None = None) -> FlatFootPrediction:
     """Eqs. 1-4 on the kinematics: CoM acceleration and CoP with the foot held flat.
 
-    ``bird``: a ground model (:func:`avianid.model.load_bird`, kind "ground");
+    ``bird``: a ground model (:func:`avianid.model.bird.load_bird`, kind "ground");
     ``motion``: its joint motion; sampled every ``step_s`` [s] from its start to
     ``t_end_s`` (default its end).  This is the paper's "prediction from the system
     acceleration profile" (section 2.3): no contact dynamics, no foot rotation.
     """
-    from .inverse import support_reactions
-    from .stability import center_of_pressure_from_wrench
+    from ..dynamics.inverse import support_reactions
+    from ..stability import center_of_pressure_from_wrench
 
     if not (math.isfinite(step_s) and step_s > 0):
         raise InputError("must be a positive time step [s]", field="step_s", value=step_s)
@@ -656,7 +656,7 @@ def _as_motion(motion_or_trial, bird):
     if isinstance(motion_or_trial, JointMotion):
         return motion_or_trial, None
     if isinstance(motion_or_trial, str):
-        from .trials import load_trial
+        from ..kinematics.trials import load_trial
 
         wings = bool(bird.variant.wings) if bird.variant is not None else False
         trial = load_trial(motion_or_trial, wings=wings)
@@ -682,8 +682,8 @@ def case_row(bird, motion: JointMotion, stiffness: str | float = "firm", setting
     ``extension_start_s``: t0, from which the -g instants are searched (default: the
     motion's start).  ``settings`` default: the adaptive integrator.
     """
-    from .ground import run_ground
-    from .simulate import SimulationSettings
+    from ..jobs.ground import run_ground
+    from ..simulate.engine import SimulationSettings
 
     settings = settings or SimulationSettings(integrator="adaptive")
     early = early_phase_s
@@ -726,9 +726,9 @@ def modulation_study(motion_or_trial, bird, stiffness: str | float = "firm",
                      settings=None) -> dict:
     """The section-4.2 experiment: ground simulations over TMT rate and drop factors.
 
-    ``motion_or_trial``: a JointMotion, a :class:`avianid.trials.Trial` or a bundled trial
+    ``motion_or_trial``: a JointMotion, a :class:`avianid.kinematics.trials.Trial` or a bundled trial
     name; ``bird``: its ground model; ``stiffness``: preset or N/m; ``settings``: a
-    :class:`avianid.simulate.SimulationSettings` (default: the adaptive integrator).
+    :class:`avianid.simulate.engine.SimulationSettings` (default: the adaptive integrator).
 
     Returns a JSON-ready dict: ``phases`` (:meth:`TmtPhases.to_dict`), ``early_phase_s``
     (the drop's descent [t_a, t0] of the original motion, the window of the early CoP;
@@ -749,7 +749,7 @@ def modulation_study(motion_or_trial, bird, stiffness: str | float = "firm",
     never earlier from one factor to the next, later at least once).  Default
     rate factors 0.8-1.2: larger ones take the bundled guinea fowl's TMT past 180 deg.
     """
-    from .simulate import SimulationSettings
+    from ..simulate.engine import SimulationSettings
 
     settings = settings or SimulationSettings(integrator="adaptive")
     motion, name = _as_motion(motion_or_trial, bird)

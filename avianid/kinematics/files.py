@@ -92,7 +92,7 @@ the model layer may pass its own limits).
 ### Use
 
 ```python
-from avianid.io import read_kinematics
+from avianid.kinematics.files import read_kinematics
 kf = read_kinematics("data/kinematics/guinea_fowl.csv")
 motion = kf.motion()                 # cubic spline through the knots (sampling: knots)
 traj = motion.sample(numpy.linspace(motion.t_start, motion.t_end, 501))
@@ -124,9 +124,9 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .conventions import ALL_WING_JOINTS, LEG_JOINTS
-from .errors import InputError
-from .kinematics import (
+from ..conventions import ALL_WING_JOINTS, LEG_JOINTS
+from ..errors import InputError
+from .trajectory import (
     ABSOLUTE_SEGMENTS,
     LANDMARK_NAMES,
     MIN_SPLINE_KNOTS,
@@ -540,7 +540,7 @@ def read_kinematics(path: str | Path, *, convention: str | None = None,
     ``convention`` overrides (or supplies) the file's ``convention`` metadata; ``limits``
     (joint -> (lo, hi) [rad], e.g. from the URDF) override the default joint ranges.  The result
     holds the angles as given, in radians; ``.relative()`` gives model joint coordinates and
-    ``.motion()`` a :class:`~avianid.kinematics.JointMotion`.
+    ``.motion()`` a :class:`~avianid.kinematics.trajectory.JointMotion`.
     """
     source, lines = _read_lines(path)
     if not any(ln.strip() for ln in lines):

@@ -1,0 +1,1 @@
+"""Dynamics laws: inverse dynamics (support reactions), contact, actuation and wing aerodynamics."""

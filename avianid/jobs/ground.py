@@ -1,0 +1,299 @@
+"""The ground take-off job: a trial simulated on compliant toe springs, with its stability.
+
+:func:`run_ground` runs :func:`avianid.simulate.engine.simulate` on a bird's ground model and adds
+the stability windows over time (:func:`simulation_windows`).  The support at each sample
+is the set of loaded toes (normal force > 0): both toes give the foot's window, one toe a
+line (the paper's collapsed window after rear-toe off), none no window (NaN, in flight).
+The torque in eq. 4 is the moment of the ground reaction about the CoM,
+T_B = sum (p_toe - G) x f_toe (gravity has none), so the acceleration direction lies in
+the window exactly when the CoP lies between the loaded toes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import numpy as np
+
+from ..conventions import G
+from ..model.bird import BirdModel
+from ..model.morphology import Morphology
+from ..simulate.engine import SimulationResult, SimulationSettings, simulate
+from ..stability import StabilityWindows, stability_windows
+from .inputs import DEFAULT_SPECIES, ModelOptions, job_bird, job_trial
+
+
+def _nan_windows(n: int) -> StabilityWindows:
+    return StabilityWindows(**{f.name: np.full(n, np.nan) for f in fields(StabilityWindows)})
+
+
+def simulation_windows(result: SimulationResult, indices=None) -> StabilityWindows:
+    """Stability windows of a ground simulation at ``indices`` (default: every sample)."""
+    idx = (np.arange(result.t.shape[0]) if indices is None
+           else np.atleast_1d(np.asarray(indices, dtype=int)))
+    out = _nan_windows(idx.size)
+    f = result.contact_force[idx]
+    p = result.contact_position[idx]
+    g = result.com_position[idx]
+    loaded = f[:, :, 1] > 0.0
+    any_loaded = loaded.any(axis=1)
+    if not any_loaded.any():
+        return out
+    r = p - g[:, None, :]
+    torque = np.sum(r[:, :, 0] * f[:, :, 1] - r[:, :, 1] * f[:, :, 0], axis=1)
+    xs = np.where(loaded, p[:, :, 0], np.nan)
+    k = np.flatnonzero(any_loaded)
+    w = stability_windows(g[k], f[k].sum(axis=1), torque[k], np.nanmin(xs[k], axis=1),
+                          np.nanmax(xs[k], axis=1), body_weight_n=result.total_mass_kg * G)
+    for fld in fields(StabilityWindows):
+        getattr(out, fld.name)[k] = getattr(w, fld.name)
+    return out
+
+
+@dataclass(frozen=True)
+class GroundResult:
+    """A ground trial's simulation and stability windows (per output sample)."""
+
+    bird: BirdModel
+    simulation: SimulationResult
+    windows: StabilityWindows
+    stiffness: str | float
+
+    @property
+    def summary(self) -> dict:
+        return self.simulation.summary.to_dict()
+
+
+FOOT_DEFAULT_STIFFNESS_N_M_PER_RAD = 4.0
+FOOT_DEFAULT_DAMPING_N_M_S_PER_RAD = 0.02
+
+
+def simulation_options(actuation: str = "kinematic", *, joint_stiffness=None, joint_damping=None,
+                       joint_damping_ratio: float = 1.0, feedforward: bool = False,
+                       armature=None, foot: str = "rigid",
+                       foot_stiffness: float = FOOT_DEFAULT_STIFFNESS_N_M_PER_RAD,
+                       foot_damping: float = FOOT_DEFAULT_DAMPING_N_M_S_PER_RAD) -> dict:
+    """The :func:`avianid.simulate.engine.simulate` keywords of a joint-actuation and foot choice
+    (GitHub issue 8), as the CLI and the sweeps name them; {} for the paper's model.
+
+    actuation "kinematic" | "pd" | "elastic" with joint_stiffness (K_p or spring k, a number
+    or a mapping joint -> N m/rad; required unless kinematic), joint_damping (K_d or c;
+    default critical-type with joint_damping_ratio), feedforward (fixed-foot inverse
+    dynamics), armature (rotor inertia [kg m^2]; default :mod:`avianid.dynamics.actuation`'s).
+    foot "rigid" | "articulated": the articulated foot's passive joints get foot_stiffness
+    [N m/rad] and foot_damping [N m s/rad] (defaults assumed, see
+    :func:`avianid.simulate.engine.articulated_foot_joints`) and its three contacts.  The model
+    must be loaded with the same ``foot`` (``load_bird(..., foot=foot)``).
+    """
+    from ..dynamics.actuation import ACTUATION_MODES, Actuation
+    from ..errors import InputError, UnknownNameError
+    from ..model.urdf import ARTICULATED_FOOT_CONTACTS, FOOT_MODELS
+
+    if actuation not in ACTUATION_MODES:
+        raise UnknownNameError("actuation mode", str(actuation), ACTUATION_MODES)
+    if foot not in FOOT_MODELS:
+        raise UnknownNameError("foot model", str(foot), FOOT_MODELS)
+    out: dict = {}
+    if actuation != "kinematic":
+        if joint_stiffness is None:
+            raise InputError(f"actuation '{actuation}' needs a joint stiffness (N m/rad)",
+                             field="joint_stiffness")
+        out["actuation"] = Actuation(actuation, joint_stiffness, joint_damping, joint_damping_ratio,
+                                     feedforward, armature)
+    elif joint_stiffness is not None or joint_damping is not None or feedforward:
+        raise InputError("joint stiffness, damping and feed-forward need actuation 'pd' or "
+                         "'elastic'", field="actuation", value=actuation)
+    elif armature is not None:
+        out["actuation"] = Actuation.kinematic(armature_kg_m2=armature)
+    if foot == "articulated":
+        from ..simulate.engine import articulated_foot_joints
+
+        out["passive_joints"] = articulated_foot_joints(foot_stiffness, foot_damping)
+        out["contact_frames"] = ARTICULATED_FOOT_CONTACTS
+    return out
+
+
+def run_ground(bird: BirdModel, motion, stiffness: str | float = "firm",
+               settings: SimulationSettings | None = None, *, aero=None, **kwargs) -> GroundResult:
+    """Simulate ``motion`` (prescribed joints) on ground of ``stiffness`` (preset or N/m).
+
+    aero: an :class:`avianid.dynamics.aero.WingAeroParams` to apply the blade-element wing forces
+    (still air) as external forces (the bird needs wings; the run is then dynamic, see
+    :func:`avianid.simulate.engine.simulate`'s ``external_forces``).  Other keywords go to
+    :func:`avianid.simulate.engine.simulate` (:func:`simulation_options` makes them).
+    """
+    if aero is not None:
+        from ..dynamics.aero import aero_external_forces
+
+        if kwargs.get("external_forces") is not None:
+            from ..errors import InputError
+
+            raise InputError("give aero or external_forces, not both (combine them in one "
+                             "external_forces callable)", field="aero")
+
+        if not any(name.endswith("_shoulder_elevation") for name in bird.joint_names):
+            from ..errors import InputError
+
+            raise InputError("aerodynamics needs a model with wings (load_bird(..., wings=True))",
+                             field="aero")
+        kwargs["external_forces"] = lambda q, v: aero_external_forces(bird, q, v, aero)
+    sim = simulate(bird.model, motion, stiffness, settings=settings, **kwargs)
+    return GroundResult(bird=bird, simulation=sim, windows=simulation_windows(sim),
+                        stiffness=stiffness)
+
+
+# ---------------------------------------------------------------------------------------
+# The job as every caller runs it (CLI, sweeps, notebooks)
+# ---------------------------------------------------------------------------------------
+
+# The job's option fields as the CLI spells them: errors raised for a field name the option.
+CLI_OPTION_OF = {"stiffness": "--joint-stiffness", "joint_stiffness": "--joint-stiffness",
+                 "damping": "--joint-damping", "actuation": "--actuation", "mode": "--actuation",
+                 "stiffness_n_m_per_rad": "--foot-stiffness",
+                 "damping_n_m_s_per_rad": "--foot-damping"}
+
+
+@dataclass(frozen=True)
+class GroundOptions:
+    """One ground job.
+
+    kinematics: bundled trial name or kinematics file; None: the bundled guinea fowl trial.
+    species: bundled species name, TOML path, or a :class:`avianid.model.morphology.Morphology`.
+    model: how the bird model is built (``wings`` default False: the paper's guinea fowl).
+    cutoff_hz: smoothing cut-off for 'sampling: dense' kinematics [Hz].
+    stiffness: "soft" | "firm" | "hard" or the toe spring stiffness [N/m].
+    integrator: "rk4" | "adaptive"; None: rk4 for the paper's (kinematic) model, adaptive
+        for a dynamic run (PD / elastic joints, articulated foot, aerodynamics), which is stiff.
+    dt_s: RK4 step [s] (the paper's 1e-5).
+    actuation: "kinematic" | "pd" | "elastic" (see :func:`simulation_options`).
+    joint_stiffness: K_p or spring k [N m/rad], a number or {joint: value}.
+    joint_damping: K_d or c [N m s/rad], a number or {joint: value}; None: critical-type.
+    joint_damping_ratio: damping ratio of the default joint damping [-].
+    feedforward: add the fixed-foot inverse-dynamics torque.
+    armature: rotor inertia [kg m^2]; None: :mod:`avianid.dynamics.actuation`'s default.
+    foot_stiffness, foot_damping: articulated-foot joints [N m/rad], [N m s/rad]; None: the
+        assumed defaults.
+    aero: blade-element wing aerodynamics (still air) as external forces; needs wings and a
+        trial with wing motion.
+    t_end_s: end of the run [s]; None: the end of the kinematics.
+    """
+
+    kinematics: str | Path | None = None
+    species: str | Path | Morphology = DEFAULT_SPECIES["ground"]
+    model: ModelOptions = ModelOptions(wings=False)
+    cutoff_hz: float | None = None
+    stiffness: str | float = "firm"
+    integrator: str | None = None
+    dt_s: float = 1e-5
+    actuation: str = "kinematic"
+    joint_stiffness: float | dict | None = None
+    joint_damping: float | dict | None = None
+    joint_damping_ratio: float = 1.0
+    feedforward: bool = False
+    armature: float | None = None
+    foot_stiffness: float | None = None
+    foot_damping: float | None = None
+    aero: bool = False
+    t_end_s: float | None = None
+
+    @property
+    def dynamic(self) -> bool:
+        """A run with free joints or external forces (the multibody engine)."""
+        return self.actuation != "kinematic" or self.model.foot != "rigid" or self.aero
+
+    def resolved_integrator(self) -> str:
+        """The integrator this run uses (a dynamic run needs the implicit adaptive one)."""
+        return self.integrator or ("adaptive" if self.dynamic else "rk4")
+
+
+@dataclass(frozen=True)
+class GroundJob:
+    """What one ground job gives: ``info`` (the JSON summary, ``run.json``) and the result."""
+
+    options: GroundOptions
+    info: dict
+    result: GroundResult
+    toe_off_time_s: float | None
+
+
+def _named_for_the_cli(fn, *a, **kw):
+    """fn(*a, **kw), its errors naming the job's option instead of the API field."""
+    from ..errors import InputError, UnknownNameError
+
+    try:
+        return fn(*a, **kw)
+    except UnknownNameError as err:  # a joint name in --joint-stiffness / --joint-damping
+        kind = err.kind
+        for field, option in CLI_OPTION_OF.items():
+            kind = kind.replace(f"'{field}'", option)
+        raise UnknownNameError(kind, err.name, err.valid) from err
+    except InputError as err:
+        if err.field not in CLI_OPTION_OF:
+            raise
+        message = str(err).split(": ", 1)[-1]
+        raise InputError(message, field=CLI_OPTION_OF[err.field], value=err.value) from err
+
+
+def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=None) -> GroundJob:
+    """Run one ground job: model, trial, forward contact dynamics, windows, summary.
+
+    ``motion`` / ``bird``: an already prepared joint motion (e.g. a modulated trial) or model
+    instead of the options' kinematics / species (the sweeps' synthetic and scaled cases).
+    """
+    from ..errors import InputError
+
+    opts = options.model
+    if bird is None:
+        bird = job_bird(options.species, opts)
+    trial = None
+    if motion is None:
+        trial = job_trial("ground", options.kinematics, bird, wings=opts.wings,
+                          cutoff_hz=options.cutoff_hz)
+        if opts.wings and not trial.has_wings:
+            raise InputError("the trial has no wing motion (wing columns or x_wing_* metadata); "
+                             "drop --wings (and --aero) or use a trial with wing motion",
+                             source=str(trial.path), field="--wings")
+        motion = trial.motion
+    if opts.foot == "rigid" and (options.foot_stiffness is not None
+                                 or options.foot_damping is not None):
+        raise InputError("--foot-stiffness and --foot-damping need --foot articulated",
+                         field="--foot")
+    foot_k = (FOOT_DEFAULT_STIFFNESS_N_M_PER_RAD if options.foot_stiffness is None
+              else options.foot_stiffness)
+    foot_c = FOOT_DEFAULT_DAMPING_N_M_S_PER_RAD if options.foot_damping is None else options.foot_damping
+    extra = _named_for_the_cli(simulation_options, options.actuation,
+                               joint_stiffness=options.joint_stiffness,
+                               joint_damping=options.joint_damping,
+                               joint_damping_ratio=options.joint_damping_ratio,
+                               feedforward=options.feedforward, armature=options.armature,
+                               foot=opts.foot, foot_stiffness=foot_k, foot_damping=foot_c)
+    aero = None
+    if options.aero:
+        from ..dynamics.aero import WingAeroParams
+
+        if not opts.wings:
+            raise InputError("--aero needs --wings (and a trial with wing motion)", field="--aero")
+        aero = WingAeroParams()
+    settings = SimulationSettings(integrator=options.resolved_integrator(), dt_s=options.dt_s,
+                                  t_end_s=options.t_end_s)
+    k = options.stiffness
+    result = _named_for_the_cli(run_ground, bird, motion, k, settings, aero=aero, **extra)
+    act = extra.get("actuation")
+    toe_off = trial.toe_off_time_s if trial is not None else None
+    info = {"job": "ground", "species": bird.morphology.name,
+            "kinematics": str(trial.path) if trial is not None else "motion given",
+            "reconstructed": trial.reconstructed if trial is not None else False, "stiffness": k,
+            "actuation_setting": "kinematic" if act is None else act.describe(),
+            "actuation_options": {"mode": options.actuation,
+                                  "joint_stiffness_n_m_per_rad": options.joint_stiffness,
+                                  "joint_damping_n_m_s_per_rad": options.joint_damping,
+                                  "feedforward": bool(options.feedforward)},
+            "foot": opts.foot,
+            "foot_options": ({"stiffness_n_m_per_rad": foot_k, "damping_n_m_s_per_rad": foot_c}
+                             if opts.foot != "rigid" else None),
+            "aero": aero is not None,
+            "stiffness_n_per_m": result.simulation.contact.stiffness_n_per_m,
+            "experimental_toe_off_time_s": toe_off, "model_options": opts.to_dict(),
+            **result.summary}
+    return GroundJob(options=options, info=info, result=result, toe_off_time_s=toe_off)

@@ -1,0 +1,1 @@
+"""Joint kinematics: trajectories, angle conventions, splines, landmarks, wing motion, files and trials."""

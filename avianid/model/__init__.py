@@ -1,0 +1,1 @@
+"""Bird models: morphology (species TOML), URDF generation and the Pinocchio models built from them."""

@@ -1,0 +1,1 @@
+"""Forward contact dynamics: settings, results, engines, integrators and contact switching."""

@@ -1,0 +1,1 @@
+"""Things built from many runs: sweeps, modulation, joint compliance, reproduce, bench."""
