@@ -18,19 +18,19 @@ import pinocchio as pin
 import pytest
 
 from avianid.conventions import LEG_JOINTS, G
-from avianid.dynamics.actuation import (
+from avianid.dynamics import (
     Actuation,
     PassiveJoint,
-    critical_damping,
     drive_torque,
     fastest_time_scale_s,
     passive_torque,
     tracking_error_summary,
 )
+from avianid.dynamics.actuation import critical_damping
 from avianid.errors import InputError, SimulationError, UnknownNameError
-from avianid.kinematics.trajectory import JointMotion
-from avianid.model.bird import load_bird
-from avianid.simulate.engine import SimulationSettings, simulate
+from avianid.kinematics import JointMotion
+from avianid.model import load_bird
+from avianid.simulate import SimulationSettings, simulate
 from avianid.studies.sweep import _SYNTHETIC, synthetic_motion
 
 ADAPTIVE = SimulationSettings(integrator="adaptive", t_end_s=0.1)

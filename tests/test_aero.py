@@ -9,7 +9,7 @@ import pinocchio as pin
 import pytest
 
 from avianid.conventions import ALL_WING_JOINTS, WING_JOINTS, WING_SEGMENTS
-from avianid.dynamics.aero import (
+from avianid.dynamics import (
     WingAeroParams,
     aero_external_forces,
     aero_support_wrench,
@@ -19,8 +19,8 @@ from avianid.dynamics.aero import (
     wing_strip_kinematics,
 )
 from avianid.errors import InputError
-from avianid.kinematics.trajectory import Trajectory
-from avianid.model.bird import load_bird
+from avianid.kinematics import Trajectory
+from avianid.model import load_bird
 
 RHO = 1.225
 
@@ -387,9 +387,7 @@ def test_invalid_parameters_name_the_field(field, value):
 
 
 def test_model_without_morphology_is_rejected():
-    from avianid.model.bird import build_model
-    from avianid.model.morphology import load_species
-    from avianid.model.urdf import urdf_string
+    from avianid.model import build_model, load_species, urdf_string
 
     bird = build_model(urdf_string(load_species("diamond_dove")), "ground")  # no morphology
     with pytest.raises(InputError, match="morphology"):

@@ -13,19 +13,19 @@ import pinocchio as pin
 import pytest
 
 from avianid.conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, LEG_JOINTS, G
-from avianid.dynamics.actuation import Actuation, PassiveJoint
+from avianid.dynamics import Actuation, PassiveJoint
 from avianid.errors import InputError
-from avianid.model.bird import load_bird
-from avianid.model.morphology import load_species
-from avianid.model.urdf import (
+from avianid.model import (
     ARTICULATED_FOOT_CONTACTS,
     FOOT_JOINTS,
     FRAME_MID_TOE,
     IP_JOINT_FRACTION,
     ModelVariant,
+    load_bird,
+    load_species,
     urdf_string,
 )
-from avianid.simulate.engine import SimulationSettings, articulated_foot_joints, simulate
+from avianid.simulate import SimulationSettings, articulated_foot_joints, simulate
 from avianid.studies.sweep import synthetic_motion
 
 THREE = ARTICULATED_FOOT_CONTACTS

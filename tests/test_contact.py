@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from avianid.dynamics.contact import (
+from avianid.dynamics import (
     STIFFNESS_PRESETS_N_PER_M,
     ContactLaw,
     SpringDamperContact,
     contact_stiffness,
-    critical_damping,
 )
+from avianid.dynamics.contact import critical_damping
 from avianid.errors import InputError, UnknownNameError
 
 

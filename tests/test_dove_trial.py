@@ -18,11 +18,15 @@ import numpy as np
 import pytest
 
 from avianid.conventions import LEG_JOINTS, G
-from avianid.jobs.perch import VALID_T_OVER_T, run_perch
-from avianid.kinematics.files import read_kinematics
-from avianid.kinematics.trajectory import check_limits, relative_to_absolute
-from avianid.kinematics.wing import WingKinematicsParams, wing_motion
-from avianid.model.bird import load_bird
+from avianid.jobs import VALID_T_OVER_T, run_perch
+from avianid.kinematics import (
+    WingKinematicsParams,
+    check_limits,
+    read_kinematics,
+    relative_to_absolute,
+    wing_motion,
+)
+from avianid.model import load_bird
 
 from .conftest import ROOT
 
@@ -142,7 +146,7 @@ def test_joints_stay_within_their_limits_at_every_sample(trial):
 
 def test_the_job_loader_builds_the_same_motion(trial):
     """avianid.kinematics.trials (what ``avianid perch`` runs) reads the x_wing_* keys the same way."""
-    from avianid.kinematics.trials import load_trial
+    from avianid.kinematics import load_trial
 
     job = load_trial("diamond_dove_perch")
     assert job.has_wings and job.reconstructed and job.toe_off_time_s == trial.T

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from avianid.errors import InputError
-from avianid.simulate.events import ContactTransition, Event, contact_timeline
+from avianid.simulate import ContactTransition, Event, contact_timeline
 
 NAMES = ("rear_toe", "front_toe")
 

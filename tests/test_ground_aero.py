@@ -22,9 +22,9 @@ import pytest
 
 from avianid import InputError, JointMotion, SimulationSettings, WingAeroParams, load_bird, load_trial
 from avianid.conventions import G
-from avianid.dynamics.aero import aero_wrench_world
-from avianid.jobs.ground import run_ground
-from avianid.kinematics.wing import WingKinematicsParams, wing_motion
+from avianid.dynamics import aero_wrench_world
+from avianid.jobs import run_ground
+from avianid.kinematics import WingKinematicsParams, wing_motion
 
 from .conftest import run_cli
 

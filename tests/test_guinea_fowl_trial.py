@@ -22,10 +22,9 @@ import pinocchio as pin
 import pytest
 
 from avianid.conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, LEG_JOINTS, G
-from avianid.kinematics.files import read_kinematics
-from avianid.kinematics.trajectory import relative_to_anatomical
-from avianid.model.bird import load_bird
-from avianid.simulate.engine import SimulationSettings, simulate
+from avianid.kinematics import read_kinematics, relative_to_anatomical
+from avianid.model import load_bird
+from avianid.simulate import SimulationSettings, simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 TRIAL = ROOT / "data" / "kinematics" / "guinea_fowl_ground.csv"

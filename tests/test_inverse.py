@@ -7,9 +7,9 @@ import pinocchio as pin
 import pytest
 
 from avianid.conventions import G
-from avianid.dynamics.inverse import support_reactions
+from avianid.dynamics import support_reactions
 from avianid.errors import InputError
-from avianid.model.bird import build_model, load_bird
+from avianid.model import build_model, load_bird
 
 from .conftest import SPECIES
 

@@ -10,21 +10,19 @@ import pytest
 import avianid.kinematics.files as aio
 from avianid.conventions import LEG_JOINTS
 from avianid.errors import InputError
-from avianid.kinematics.files import (
+from avianid.kinematics import (
+    LANDMARK_NAMES,
+    JointMotion,
     KinematicsFile,
     KinematicsMetadata,
+    Trajectory,
+    landmarks_to_angles,
     read_kinematics,
     read_landmarks,
     read_mot,
+    relative_to_absolute,
     write_kinematics,
     write_mot,
-)
-from avianid.kinematics.trajectory import (
-    LANDMARK_NAMES,
-    JointMotion,
-    Trajectory,
-    landmarks_to_angles,
-    relative_to_absolute,
 )
 
 HEADER = """# species: Numida meleagris

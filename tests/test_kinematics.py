@@ -13,7 +13,7 @@ import pytest
 
 from avianid.conventions import LEG_JOINTS
 from avianid.errors import InputError, UnknownNameError
-from avianid.kinematics.trajectory import (
+from avianid.kinematics import (
     ABSOLUTE_SEGMENTS,
     DEFAULT_LIMITS,
     LANDMARK_NAMES,

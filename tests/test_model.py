@@ -7,8 +7,7 @@ import pytest
 
 from avianid.conventions import G
 from avianid.errors import UnknownNameError
-from avianid.model.bird import build_model, load_bird, load_urdf
-from avianid.model.urdf import urdf_path
+from avianid.model import build_model, load_bird, load_urdf, urdf_path
 
 from .conftest import SPECIES
 

@@ -28,12 +28,12 @@ import pinocchio as pin
 import pytest
 from scipy.integrate import trapezoid
 
-from avianid.studies import modulation as mod
 from avianid.conventions import LEG_JOINTS, G
 from avianid.errors import InputError, UnknownNameError
-from avianid.kinematics.trajectory import JointMotion
-from avianid.model.bird import load_bird
-from avianid.simulate.engine import SimulationSettings
+from avianid.kinematics import JointMotion
+from avianid.model import load_bird
+from avianid.simulate import SimulationSettings
+from avianid.studies import modulation as mod
 from avianid.studies.sweep import synthetic_motion
 
 # ---------------------------------------------------------------------------------------

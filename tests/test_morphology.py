@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from avianid.errors import MorphologyError, UnknownNameError
-from avianid.model.morphology import available_species, load_species, morphology_from_toml
+from avianid.model import available_species, load_species, morphology_from_toml
 
 from .conftest import SPECIES
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from avianid.dynamics.inverse import support_reactions
+from avianid.dynamics import support_reactions
 from avianid.jobs.perch import _first_crossing, run_perch
-from avianid.model.bird import load_bird
+from avianid.model import load_bird
 
 from .test_inverse import CROUCH, SineTrajectory
 
@@ -44,7 +44,7 @@ def test_summary_needs_toe_off_time():
 
 
 def test_aero_in_still_air_on_a_still_bird_changes_nothing_and_wind_is_balanced():
-    from avianid.dynamics.aero import WingAeroParams, aero_wrench_world
+    from avianid.dynamics import WingAeroParams, aero_wrench_world
 
     bird = load_bird("diamond_dove", "ground")
     t = np.linspace(0, 0.2, 5)

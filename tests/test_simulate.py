@@ -16,9 +16,9 @@ import pinocchio as pin
 import pytest
 
 from avianid.conventions import G
-from avianid.dynamics.contact import SpringDamperContact
+from avianid.dynamics import SpringDamperContact
 from avianid.errors import InputError, SimulationError, UnknownNameError
-from avianid.model.toy_jumper import ToyJumper, toy_jumper_urdf_string
+from avianid.model import ToyJumper, toy_jumper_urdf_string
 from avianid.simulate.engine import (
     SimulationSettings,
     _Engine,
@@ -625,7 +625,7 @@ def test_no_take_off_is_a_flag_not_an_error(leg_model):
 def test_explicit_kinematic_actuation_is_the_default_engine(leg_model):
     """Actuation() with no passive joints runs the centroidal engine unchanged; the new
     summary fields say so."""
-    from avianid.dynamics.actuation import Actuation
+    from avianid.dynamics import Actuation
 
     st = SimulationSettings(integrator="adaptive", output_step_s=1e-3)
     ref = simulate(leg_model, jump_motion(0.1), "firm", settings=st)
@@ -643,7 +643,7 @@ def test_dynamic_accelerations_satisfy_the_equations_of_motion(mode):
     every free row (Pinocchio RNEA and frame Jacobians, computed here), with the prescribed
     joints at the motion's acceleration: the CRBA partition (kinematic leg, passive toe)
     and ABA (PD leg, passive toe)."""
-    from avianid.dynamics.actuation import Actuation, PassiveJoint
+    from avianid.dynamics import Actuation, PassiveJoint
     from avianid.simulate.engine import _Dynamic, resolve_contact
 
     model = planar_model(leg_xml(toes_on_digits=True))
@@ -692,7 +692,7 @@ def test_stiff_passive_toe_joint_converges_to_the_locked_joint(leg_model):
     """Toes on a child link: a passive toe joint of rising stiffness (dynamic path, CRBA
     partition) converges to the same joint locked at 0 by the motion (centroidal engine,
     moving contact frames), about tenfold per decade of stiffness."""
-    from avianid.dynamics.actuation import PassiveJoint
+    from avianid.dynamics import PassiveJoint
 
     model = planar_model(leg_xml(toes_on_digits=True))
     motion = jump_motion()

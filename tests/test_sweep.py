@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from avianid.studies import sweep
 from avianid.errors import InputError
-from avianid.model.morphology import load_species
+from avianid.model import load_species
+from avianid.studies import sweep
 
 from .conftest import ROOT
 
@@ -146,8 +146,8 @@ def test_editing_an_input_file_changes_the_case_ids(tmp_path):
 
 
 def test_parameter_table_matches_the_simulator():
-    from avianid.dynamics.contact import STIFFNESS_PRESETS_N_PER_M
-    from avianid.simulate.engine import INTEGRATORS
+    from avianid.dynamics import STIFFNESS_PRESETS_N_PER_M
+    from avianid.simulate import INTEGRATORS
 
     assert sweep.PARAMETERS["integrator"].choices == INTEGRATORS
     assert sweep.PARAMETERS["dt"].default == 1e-5  # the paper's RK4 step
@@ -372,8 +372,7 @@ def test_dove_geometric_scaling_follows_dimensional_analysis(tmp_path):
 
 def test_perch_aerodynamics_add_the_aero_support_wrench():
     """Second route: support reactions + avianid.dynamics.aero's support wrench, by hand."""
-    from avianid.dynamics.aero import WingAeroParams, aero_support_wrench
-    from avianid.dynamics.inverse import support_reactions
+    from avianid.dynamics import WingAeroParams, aero_support_wrench, support_reactions
 
     spec = sweep.spec_from_dict({"job": "perch", "base": {"kinematics": "synthetic"},
                                  "grid": {"aerodynamics": [False, True]}})
@@ -391,8 +390,8 @@ def test_perch_aerodynamics_add_the_aero_support_wrench():
 def test_ground_case_matches_a_direct_simulation():
     """The ground job's summary is the simulator's for the same model, motion, contact
     and settings (built here by hand), with its timing removed and stutters counted."""
-    from avianid.model.bird import load_bird
-    from avianid.simulate.engine import SimulationSettings, simulate
+    from avianid.model import load_bird
+    from avianid.simulate import SimulationSettings, simulate
 
     spec = sweep.spec_from_dict({"job": "ground", "base": {"kinematics": "synthetic",
                                                            "dt": 1e-4},
@@ -437,9 +436,9 @@ time_s,tmt,ankle,knee,hip
 
 
 def test_kinematics_file_route_and_wing_columns(tmp_path):
-    from avianid.jobs.perch import run_perch
-    from avianid.kinematics.files import read_kinematics
-    from avianid.model.bird import load_bird
+    from avianid.jobs import run_perch
+    from avianid.kinematics import read_kinematics
+    from avianid.model import load_bird
 
     write(tmp_path / "trial.csv", KINEMATICS_CSV)
     doc = {"job": "perch", "base": {"kinematics": "trial.csv"}, "grid": {"wings": [True]}}

@@ -19,9 +19,9 @@ import pytest
 import yourdfpy
 
 from avianid.conventions import G
-from avianid.dynamics.contact import SpringDamperContact
+from avianid.dynamics import SpringDamperContact
 from avianid.errors import InputError, UnknownNameError
-from avianid.model.toy_jumper import (
+from avianid.model import (
     TOY_JOINTS,
     ToyJumper,
     ToyJumperMotion,
@@ -31,7 +31,7 @@ from avianid.model.toy_jumper import (
     toy_jumper_urdf,
     toy_jumper_urdf_string,
 )
-from avianid.simulate.engine import SimulationSettings, simulate
+from avianid.simulate import SimulationSettings, simulate
 
 JUMPER = ToyJumper()
 

@@ -5,8 +5,7 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from avianid.model.morphology import load_species
-from avianid.model.urdf import COMMITTED_VARIANTS, URDF_DIR, urdf_path, urdf_string
+from avianid.model import COMMITTED_VARIANTS, URDF_DIR, load_species, urdf_path, urdf_string
 
 from .conftest import SPECIES
 

@@ -17,9 +17,9 @@ import pytest
 import umsgpack
 
 from avianid.conventions import FRAME_BODY_COG, FRAME_FRONT_TOE, FRAME_REAR_TOE, G
-from avianid.dynamics.inverse import support_reactions
+from avianid.dynamics import support_reactions
 from avianid.errors import InputError
-from avianid.model.bird import load_bird
+from avianid.model import load_bird
 from avianid.viz import ReplayData, ReplayStyle, replay_from_reactions, write_static_html
 from avianid.viz import scene as sc
 

@@ -23,11 +23,10 @@ from avianid.analytic import (
 )
 from avianid.conventions import G
 from avianid.errors import InputError, UnknownNameError
-from avianid.jobs.perch import VALID_T_OVER_T, run_perch
-from avianid.kinematics.trajectory import JointMotion
-from avianid.kinematics.wing import WingKinematicsParams, wing_motion
-from avianid.model.bird import load_bird
-from avianid.simulate.engine import SimulationSettings, simulate
+from avianid.jobs import VALID_T_OVER_T, run_perch
+from avianid.kinematics import JointMotion, WingKinematicsParams, wing_motion
+from avianid.model import load_bird
+from avianid.simulate import SimulationSettings, simulate
 from avianid.stability import stability_map
 from avianid.viz import plots
 

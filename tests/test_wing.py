@@ -8,8 +8,7 @@ import pytest
 
 from avianid.conventions import ALL_WING_JOINTS, WING_JOINTS
 from avianid.errors import InputError
-from avianid.kinematics.trajectory import JointMotion
-from avianid.kinematics.wing import WingKinematicsParams, wing_motion, wing_pose
+from avianid.kinematics import JointMotion, WingKinematicsParams, wing_motion, wing_pose
 
 P = WingKinematicsParams(upstroke_period_s=0.12, elevation_amplitude_rad=math.radians(50),
                          t_start=0.03, elevation_mean_rad=math.radians(10),

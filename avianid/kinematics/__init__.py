@@ -1,1 +1,67 @@
 """Joint kinematics: trajectories, angle conventions, splines, landmarks, wing motion, files and trials."""
+
+from .files import (
+    KinematicsFile,
+    KinematicsMetadata,
+    read_kinematics,
+    read_landmarks,
+    read_mot,
+    write_kinematics,
+    write_mot,
+)
+from .trajectory import (
+    ABSOLUTE_SEGMENTS,
+    DEFAULT_LIMITS,
+    LANDMARK_NAMES,
+    DigitisingWarning,
+    JointMotion,
+    Landmarks,
+    Trajectory,
+    absolute_to_relative,
+    anatomical_to_relative,
+    check_limits,
+    landmarks_to_angles,
+    relative_to_absolute,
+    relative_to_anatomical,
+    segment_lengths,
+)
+from .trials import (
+    Trial,
+    bundled_trials,
+    load_trial,
+)
+from .wing import (
+    WingKinematicsParams,
+    wing_motion,
+    wing_pose,
+)
+
+__all__ = [
+    "ABSOLUTE_SEGMENTS",
+    "absolute_to_relative",
+    "anatomical_to_relative",
+    "bundled_trials",
+    "check_limits",
+    "DEFAULT_LIMITS",
+    "DigitisingWarning",
+    "JointMotion",
+    "KinematicsFile",
+    "KinematicsMetadata",
+    "LANDMARK_NAMES",
+    "Landmarks",
+    "landmarks_to_angles",
+    "load_trial",
+    "read_kinematics",
+    "read_landmarks",
+    "read_mot",
+    "relative_to_absolute",
+    "relative_to_anatomical",
+    "segment_lengths",
+    "Trajectory",
+    "Trial",
+    "wing_motion",
+    "wing_pose",
+    "WingKinematicsParams",
+    "write_kinematics",
+    "write_mot",
+]

@@ -1,1 +1,61 @@
 """Bird models: morphology (species TOML), URDF generation and the Pinocchio models built from them."""
+
+from .bird import (
+    BirdModel,
+    build_model,
+    load_bird,
+    load_urdf,
+)
+from .morphology import (
+    available_species,
+    load_species,
+    morphology_from_toml,
+)
+from .toy_jumper import (
+    TOY_JOINTS,
+    ToyJumper,
+    ToyJumperMotion,
+    analytic_cop_x,
+    analytic_tipping_time,
+    figure_6_motion,
+    toy_jumper_urdf,
+    toy_jumper_urdf_string,
+)
+from .urdf import (
+    ARTICULATED_FOOT_CONTACTS,
+    COMMITTED_VARIANTS,
+    FOOT_JOINTS,
+    FRAME_MID_TOE,
+    IP_JOINT_FRACTION,
+    URDF_DIR,
+    ModelVariant,
+    urdf_path,
+    urdf_string,
+)
+
+__all__ = [
+    "analytic_cop_x",
+    "analytic_tipping_time",
+    "ARTICULATED_FOOT_CONTACTS",
+    "available_species",
+    "BirdModel",
+    "build_model",
+    "COMMITTED_VARIANTS",
+    "figure_6_motion",
+    "FOOT_JOINTS",
+    "FRAME_MID_TOE",
+    "IP_JOINT_FRACTION",
+    "load_bird",
+    "load_species",
+    "load_urdf",
+    "ModelVariant",
+    "morphology_from_toml",
+    "TOY_JOINTS",
+    "toy_jumper_urdf",
+    "toy_jumper_urdf_string",
+    "ToyJumper",
+    "ToyJumperMotion",
+    "URDF_DIR",
+    "urdf_path",
+    "urdf_string",
+]
