@@ -10,6 +10,10 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 SPECIES = ("guinea_fowl", "diamond_dove")
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "mutation: planted physics bugs that independent tests must catch")
+
+
 @pytest.fixture(scope="session")
 def repo_root() -> Path:
     return ROOT
