@@ -159,18 +159,28 @@ NOT_MET_SOFT_TAKE_OFF_BY_0_10 = pytest.mark.xfail(
     "frame (target_take_off_time_max_s)")
 
 
-@NOT_MET_TOE_MINIMUM
-def test_toe_angle_drops_early_then_opens_before_take_off(trial, runs):
-    """The characteristic early drop of the TMT (toe) angle, then its final extension."""
+def _toe_angle_minimum(trial):
+    """(time [s], TMT angle there [deg], angle at t = 0 [deg]) of the early toe drop."""
     motion = trial.motion()
     t = np.linspace(0.0, 0.08, 801)
     toe = np.degrees(motion.evaluate(t)[0][:, 0])
     i = int(np.argmin(toe))
-    assert 0.01 <= t[i] <= 0.05
-    assert toe[0] - toe[i] >= 5.0
+    return float(t[i]), float(toe[i]), float(toe[0])
+
+
+def test_toe_angle_drops_early_then_opens_before_take_off(trial, runs):
+    """The characteristic early drop of the TMT (toe) angle, then its final extension."""
+    _, toe_min, toe_0 = _toe_angle_minimum(trial)
+    assert toe_0 - toe_min >= 5.0
     t_to = runs["soft"].summary.take_off_time_s
-    toe_to = math.degrees(float(motion.evaluate(np.array([t_to]))[0][0, 0]))
-    assert toe_to - toe[i] >= 8.0
+    toe_to = math.degrees(float(trial.motion().evaluate(np.array([t_to]))[0][0, 0]))
+    assert toe_to - toe_min >= 8.0
+
+
+@NOT_MET_TOE_MINIMUM
+def test_toe_angle_minimum_within_the_first_50_ms(trial):
+    t_min, _, _ = _toe_angle_minimum(trial)
+    assert 0.01 <= t_min <= 0.05
 
 
 def test_crouch_cog_over_the_foot_and_lowest(trial, bird):
@@ -260,16 +270,21 @@ def test_firm_cop_rocks_front_rear_front_in_the_first_three_frames(runs):
     assert len(seen) == 3, seen
 
 
-@pytest.mark.parametrize("kind", ["firm", pytest.param("hard", marks=NOT_MET_HARD_ONE_STUTTER)])
-def test_firm_and_hard_stutter_once_near_half_the_toe_off_time(runs, T, kind):
+@pytest.mark.parametrize("kind", ["firm", "hard"])
+def test_firm_and_hard_stutter_near_half_the_toe_off_time(runs, T, kind):
     r = runs[kind]
     stutters = r.summary.stutter_times_s
-    assert len(stutters) == 1
+    assert len(stutters) >= 1
     assert 0.4 <= stutters[0] / T <= 0.6
     # all contact lost: the vertical acceleration is -g (no ground force) just after
     i = int(np.searchsorted(r.t, stutters[0] + 5e-4))
     assert r.grf[i, 1] == 0.0
     assert r.com_acceleration[i, 1] == pytest.approx(-G, abs=1e-9)
+
+
+@pytest.mark.parametrize("kind", ["firm", pytest.param("hard", marks=NOT_MET_HARD_ONE_STUTTER)])
+def test_firm_and_hard_stutter_once(runs, kind):
+    assert len(runs[kind].summary.stutter_times_s) == 1
 
 
 def test_firm_touchdown_after_the_stutter_exceeds_twenty_body_weights(runs, T):
@@ -288,9 +303,14 @@ def test_firm_takes_off_before_soft(runs):
 # ------------------------------------------------------------------ take-off (all three)
 
 
+@pytest.mark.parametrize("kind", ["firm", "hard", "soft"])
+def test_take_off_after_the_fifth_frame(runs, kind):
+    assert 4 * FRAME_S <= runs[kind].summary.take_off_time_s
+
+
 @pytest.mark.parametrize("kind", ["firm", "hard", pytest.param("soft", marks=NOT_MET_SOFT_TAKE_OFF_BY_0_10)])
-def test_take_off_between_the_fifth_and_sixth_frames(runs, kind):
-    assert 4 * FRAME_S <= runs[kind].summary.take_off_time_s <= 5 * FRAME_S
+def test_take_off_by_the_sixth_frame(runs, kind):
+    assert runs[kind].summary.take_off_time_s <= 5 * FRAME_S
 
 
 def test_take_off_is_insensitive_to_stiffness(runs):
