@@ -10,8 +10,24 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 SPECIES = ("guinea_fowl", "diamond_dove")
 
 
+IN_CI = os.environ.get("CI", "").lower() == "true"
+
+
 def pytest_configure(config):
     config.addinivalue_line("markers", "mutation: planted physics bugs that independent tests must catch")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """In CI (CI=true) nothing skips silently: a test that would skip because a tool
+    (Chromium, OpenSim, ...) or a package is missing fails instead, naming the reason, since
+    CI must have everything the project needs.  Expected failures (xfail) are not skips."""
+    outcome = yield
+    report = outcome.get_result()
+    if IN_CI and report.skipped and not hasattr(report, "wasxfail"):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+        report.outcome = "failed"
+        report.longrepr = f"skipped in CI, where every optional tool must be installed: {reason}"
 
 
 @pytest.fixture(scope="session")
