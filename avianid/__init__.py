@@ -47,7 +47,7 @@ from .kinematics.wing import WingKinematicsParams, wing_motion
 from .model.bird import BirdModel, build_model, load_bird, load_urdf
 from .model.morphology import Morphology, available_species, load_species
 from .model.urdf import ModelVariant
-from .simulate.engine import SimulationResult, SimulationSettings, articulated_foot_joints, simulate
+from .simulate import SimulationResult, SimulationSettings, articulated_foot_joints, simulate
 from .stability import (
                        StabilityMap,
                        StabilityWindows,

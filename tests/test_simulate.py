@@ -1,4 +1,4 @@
-"""Tests of the hybrid forward dynamics on compliant ground (avianid.simulate.engine).
+"""Tests of the hybrid forward dynamics on compliant ground (avianid.simulate).
 
 Models are inline URDFs with a planar root built here (the model layer is not used, so
 these tests exercise the engine on models that are not birds).  Gravity is set to -y on
@@ -19,15 +19,14 @@ from avianid.conventions import G
 from avianid.dynamics import SpringDamperContact
 from avianid.errors import InputError, SimulationError, UnknownNameError
 from avianid.model import ToyJumper, toy_jumper_urdf_string
-from avianid.simulate.engine import (
-    SimulationSettings,
+from avianid.simulate import SimulationSettings, simulate
+from avianid.simulate.centroidal import (
     _Engine,
     _make_dynamics,
-    _Table,
     root_acceleration_partitioned,
-    simulate,
     static_equilibrium,
 )
+from avianid.simulate.tables import _Table
 
 
 def planar_model(xml: str) -> pin.Model:
@@ -644,7 +643,8 @@ def test_dynamic_accelerations_satisfy_the_equations_of_motion(mode):
     joints at the motion's acceleration: the CRBA partition (kinematic leg, passive toe)
     and ABA (PD leg, passive toe)."""
     from avianid.dynamics import Actuation, PassiveJoint
-    from avianid.simulate.engine import _Dynamic, resolve_contact
+    from avianid.simulate.inputs import resolve_contact
+    from avianid.simulate.multibody import _Dynamic
 
     model = planar_model(leg_xml(toes_on_digits=True))
     act = Actuation() if mode == "hybrid" else Actuation.pd(300.0, 2.0)

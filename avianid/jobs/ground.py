@@ -19,7 +19,7 @@ import numpy as np
 from ..conventions import G
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
-from ..simulate.engine import SimulationResult, SimulationSettings, simulate
+from ..simulate import SimulationResult, SimulationSettings, simulate
 from ..stability import StabilityWindows, stability_windows
 from .inputs import DEFAULT_SPECIES, ModelOptions, job_bird, job_trial
 
@@ -107,7 +107,7 @@ def simulation_options(actuation: str = "kinematic", *, joint_stiffness=None, jo
     elif armature is not None:
         out["actuation"] = Actuation.kinematic(armature_kg_m2=armature)
     if foot == "articulated":
-        from ..simulate.engine import articulated_foot_joints
+        from ..simulate import articulated_foot_joints
 
         out["passive_joints"] = articulated_foot_joints(foot_stiffness, foot_damping)
         out["contact_frames"] = ARTICULATED_FOOT_CONTACTS

@@ -21,7 +21,7 @@ from ..dynamics.inverse import support_reactions
 from ..jobs.ground import run_ground
 from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import load_bird
-from ..simulate.engine import SimulationSettings
+from ..simulate import SimulationSettings
 
 
 def _best(fn, repeats: int):

@@ -160,7 +160,7 @@ def joint_compliance_experiment(
     """
     from ..model.bird import load_bird
     from ..model.urdf import ARTICULATED_FOOT_CONTACTS
-    from ..simulate.engine import SimulationSettings, articulated_foot_joints, simulate
+    from ..simulate import SimulationSettings, articulated_foot_joints, simulate
 
     for v in spring_variants:
         if v not in SPRING_VARIANTS:
@@ -330,7 +330,7 @@ def pd_convergence_study(
     change| fall at every step of the sweep, per feed-forward setting.
     """
     from ..model.bird import load_bird
-    from ..simulate.engine import SimulationSettings, simulate
+    from ..simulate import SimulationSettings, simulate
 
     motion, source = _motion(kinematics, cutoff_hz)
     settings = SimulationSettings(integrator=integrator, t_end_s=t_end_s)

@@ -683,7 +683,7 @@ def case_row(bird, motion: JointMotion, stiffness: str | float = "firm", setting
     motion's start).  ``settings`` default: the adaptive integrator.
     """
     from ..jobs.ground import run_ground
-    from ..simulate.engine import SimulationSettings
+    from ..simulate import SimulationSettings
 
     settings = settings or SimulationSettings(integrator="adaptive")
     early = early_phase_s
@@ -749,7 +749,7 @@ def modulation_study(motion_or_trial, bird, stiffness: str | float = "firm",
     never earlier from one factor to the next, later at least once).  Default
     rate factors 0.8-1.2: larger ones take the bundled guinea fowl's TMT past 180 deg.
     """
-    from ..simulate.engine import SimulationSettings
+    from ..simulate import SimulationSettings
 
     settings = settings or SimulationSettings(integrator="adaptive")
     motion, name = _as_motion(motion_or_trial, bird)

@@ -24,7 +24,7 @@ from ..jobs.ground import GroundResult, run_ground
 from ..jobs.perch import run_perch
 from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import build_model, load_bird
-from ..simulate.engine import SimulationSettings
+from ..simulate import SimulationSettings
 
 STIFFNESSES = ("soft", "firm", "hard")
 FRAME_GF_S = 0.02
@@ -110,7 +110,7 @@ def analytic_rows(rep: Reproduction):
         spring_stutter_case,
     )
     from ..model.toy_jumper import ToyJumper, analytic_tipping_time, figure_6_motion, toy_jumper_urdf_string
-    from ..simulate.engine import simulate
+    from ..simulate import simulate
 
     cases = fig3_cases()
     jumps = {k: massless_leg_jump(p, 1.0, 0.2) for k, p in cases.items()}

@@ -719,12 +719,12 @@ def run_perch_case(params: Mapping[str, Any]) -> dict[str, float]:
 
 def _ground_api():
     """avianid.simulate.engine's entry point, or None while the module does not exist."""
-    return _resolve_hook("avianid.simulate.engine:simulate")
+    return _resolve_hook("avianid.simulate:simulate")
 
 
 def ground_case_result(params: Mapping[str, Any]):
     """The :class:`avianid.simulate.engine.SimulationResult` of one ground case."""
-    from ..simulate.engine import SimulationSettings, simulate
+    from ..simulate import SimulationSettings, simulate
 
     bird = _bird(params)
     motion, _ = _motion("ground", params)

@@ -533,7 +533,7 @@ def plot_perch_reactions(with_wings: PerchResult, without_wings: PerchResult | N
 def _simulation_result(result):
     """Check that ``result`` is an ``avianid.simulate.engine.SimulationResult`` (imported here so
     the figure functions for the other jobs do not need the simulator)."""
-    from ..simulate.engine import SimulationResult
+    from ..simulate import SimulationResult
 
     if not isinstance(result, SimulationResult):
         raise InputError(f"expected a SimulationResult, got {type(result).__name__}",

@@ -1,0 +1,303 @@
+"""Dormand-Prince 5(4) with error control and dense output, for the centroidal engine.
+
+The contact-law switches (a contact point entering or leaving the ground, loading or
+unloading: where the force is not smooth) are located as events by bisection on the
+dense output and crossed within ``event_tolerance_s``, so no step straddles a force kink.
+The stages are hand-unrolled on the six root-state floats (the centroidal fast path);
+the prescribed whole-body quantities come from a Hermite table (:mod:`avianid.simulate.tables`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import SimulationError
+from .monitor import output_grid
+from .switching import bisect_switch, contact_mode, loaded_mask, record_transition
+from .tables import _Table
+
+
+def dp5(run, t0: float, t1: float, s0: tuple) -> None:
+    """Integrate a centroidal run from s0 at t0 [s] to t1 [s] (outputs into run.mon).
+
+    run: a :class:`avianid.simulate.centroidal_run._CentroidalRun`
+    t0, t1: span [s]
+    s0: (x, y, theta, xdot, ydot, thetadot) [m, m, rad, m/s, m/s, rad/s]
+    """
+    st = run.settings
+    f = run.dynamics
+    mon = run.mon
+    geo_const = run.engine.geo_const
+    table = _Table(run.engine, t0, t1, st.table_step_s)
+    run.table = table
+    c2, c3, c4, c5 = 0.2, 0.3, 0.8, 8.0 / 9.0
+    a21 = 0.2
+    a31, a32 = 3.0 / 40.0, 9.0 / 40.0
+    a41, a42, a43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+    a51, a52, a53, a54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+    a61, a62, a63, a64, a65 = (
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+    )
+    b1, b3, b4, b5, b6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+    e1, e3, e4, e5, e6, e7 = (
+        -71.0 / 57600.0,
+        71.0 / 16695.0,
+        -71.0 / 1920.0,
+        17253.0 / 339200.0,
+        -22.0 / 525.0,
+        1.0 / 40.0,
+    )
+    rtol, atol = st.rtol, st.atol
+    eps = st.event_tolerance_s
+    out_grid = output_grid(t0, t1, st.output_step_s)
+    n_out = len(out_grid)
+    i_out = 0
+
+    n_p = 10 + (4 * run.nc if geo_const is None else 0)
+    nc = run.nc
+
+    def rows(times):
+        V = table.lookup(times)
+        if geo_const is None:
+            rows_ = V[:, :n_p].tolist()
+            return (
+                [r[:10] for r in rows_],
+                [[r[10 + 4 * i : 14 + 4 * i] for i in range(nc)] for r in rows_],
+            )
+        return V[:, :10].tolist(), [geo_const] * len(times)
+
+    def evaluate_at(t: float, s):
+        P, GEO = rows([t])
+        aux = []
+        k = f(*s, P[0], GEO[0], aux)
+        mon.evaluations += 1
+        return k, GEO[0], aux
+
+    t = t0
+    s = tuple(s0)
+    k1, g1, aux1 = evaluate_at(t, s)
+    mon.check_contacts(t, aux1)
+    mon.track_peak(aux1)
+    mode = contact_mode(aux1)
+    loaded = loaded_mask(aux1)
+    h = min(st.max_step_s, 1e-4, t1 - t0)
+    attempts = 0
+    while t < t1:
+        attempts += 1
+        if attempts > st.max_steps:
+            raise SimulationError(
+                f"more than {st.max_steps} step attempts; loosen rtol/atol or raise max_steps", time=t
+            )
+        h = min(h, st.max_step_s, t1 - t)
+        if h < 1e-14 * max(1.0, abs(t)):
+            raise SimulationError(
+                "step size underflow: the dynamics are too stiff or "
+                "singular here; use a softer contact or 'rk4' with a "
+                "small dt_s",
+                time=t,
+            )
+        t_end = t + h if t + h < t1 else t1
+        P, GEO = rows((t + c2 * h, t + c3 * h, t + c4 * h, t + c5 * h, t_end))
+        # stages written out on the six state components: list comprehensions over
+        # zip() cost more than the dynamics evaluations themselves
+        x, y, th, vx, vy, w = s
+        K1 = k1
+        p1, q1, r1, u1, v1, w1 = K1
+        hc = h * a21
+        K2 = f(
+            x + hc * p1, y + hc * q1, th + hc * r1, vx + hc * u1, vy + hc * v1, w + hc * w1, P[0], GEO[0]
+        )
+        p2, q2, r2, u2, v2, w2 = K2
+        c_1, c_2 = h * a31, h * a32
+        K3 = f(
+            x + c_1 * p1 + c_2 * p2,
+            y + c_1 * q1 + c_2 * q2,
+            th + c_1 * r1 + c_2 * r2,
+            vx + c_1 * u1 + c_2 * u2,
+            vy + c_1 * v1 + c_2 * v2,
+            w + c_1 * w1 + c_2 * w2,
+            P[1],
+            GEO[1],
+        )
+        p3, q3, r3, u3, v3, w3 = K3
+        c_1, c_2, c_3 = h * a41, h * a42, h * a43
+        K4 = f(
+            x + c_1 * p1 + c_2 * p2 + c_3 * p3,
+            y + c_1 * q1 + c_2 * q2 + c_3 * q3,
+            th + c_1 * r1 + c_2 * r2 + c_3 * r3,
+            vx + c_1 * u1 + c_2 * u2 + c_3 * u3,
+            vy + c_1 * v1 + c_2 * v2 + c_3 * v3,
+            w + c_1 * w1 + c_2 * w2 + c_3 * w3,
+            P[2],
+            GEO[2],
+        )
+        p4, q4, r4, u4, v4, w4 = K4
+        c_1, c_2, c_3, c_4 = h * a51, h * a52, h * a53, h * a54
+        K5 = f(
+            x + c_1 * p1 + c_2 * p2 + c_3 * p3 + c_4 * p4,
+            y + c_1 * q1 + c_2 * q2 + c_3 * q3 + c_4 * q4,
+            th + c_1 * r1 + c_2 * r2 + c_3 * r3 + c_4 * r4,
+            vx + c_1 * u1 + c_2 * u2 + c_3 * u3 + c_4 * u4,
+            vy + c_1 * v1 + c_2 * v2 + c_3 * v3 + c_4 * v4,
+            w + c_1 * w1 + c_2 * w2 + c_3 * w3 + c_4 * w4,
+            P[3],
+            GEO[3],
+        )
+        p5, q5, r5, u5, v5, w5 = K5
+        c_1, c_2, c_3, c_4, c_5 = h * a61, h * a62, h * a63, h * a64, h * a65
+        K6 = f(
+            x + c_1 * p1 + c_2 * p2 + c_3 * p3 + c_4 * p4 + c_5 * p5,
+            y + c_1 * q1 + c_2 * q2 + c_3 * q3 + c_4 * q4 + c_5 * q5,
+            th + c_1 * r1 + c_2 * r2 + c_3 * r3 + c_4 * r4 + c_5 * r5,
+            vx + c_1 * u1 + c_2 * u2 + c_3 * u3 + c_4 * u4 + c_5 * u5,
+            vy + c_1 * v1 + c_2 * v2 + c_3 * v3 + c_4 * v4 + c_5 * v5,
+            w + c_1 * w1 + c_2 * w2 + c_3 * w3 + c_4 * w4 + c_5 * w5,
+            P[4],
+            GEO[4],
+        )
+        p6, q6, r6, u6, v6, w6 = K6
+        c_1, c_3, c_4, c_5, c_6 = h * b1, h * b3, h * b4, h * b5, h * b6
+        s_new = (
+            x + c_1 * p1 + c_3 * p3 + c_4 * p4 + c_5 * p5 + c_6 * p6,
+            y + c_1 * q1 + c_3 * q3 + c_4 * q4 + c_5 * q5 + c_6 * q6,
+            th + c_1 * r1 + c_3 * r3 + c_4 * r4 + c_5 * r5 + c_6 * r6,
+            vx + c_1 * u1 + c_3 * u3 + c_4 * u4 + c_5 * u5 + c_6 * u6,
+            vy + c_1 * v1 + c_3 * v3 + c_4 * v4 + c_5 * v5 + c_6 * v6,
+            w + c_1 * w1 + c_3 * w3 + c_4 * w4 + c_5 * w5 + c_6 * w6,
+        )
+        aux7 = []
+        K7 = f(*s_new, P[4], GEO[4], aux7)
+        mon.evaluations += 6
+        err2 = 0.0
+        for si, sn, k_1, k_3, k_4, k_5, k_6, k_7 in zip(s, s_new, K1, K3, K4, K5, K6, K7, strict=True):
+            e = h * (e1 * k_1 + e3 * k_3 + e4 * k_4 + e5 * k_5 + e6 * k_6 + e7 * k_7)
+            sc = atol + rtol * max(abs(si), abs(sn))
+            err2 += (e / sc) ** 2
+        err = math.sqrt(err2 / 6.0)
+        if not math.isfinite(err):
+            if not all(math.isfinite(v) for v in s):
+                mon.fail_nonfinite(t)
+            h *= 0.1
+            continue
+        if err > 1.0:
+            h *= max(0.2, 0.9 * err**-0.2)
+            continue
+        mode7 = contact_mode(aux7)
+        Q = None
+        if mode7 != mode:
+            # a contact switch inside the step: find it on the dense output
+            Q = _dense_coefficients((K1, K2, K3, K4, K5, K6, K7))
+            tau_l, tau_r = _locate_dense(run, s, Q, h, mode, P[4], g1, GEO[4], eps)
+            if tau_r > eps:
+                h = tau_l  # redo the step to end just before the switch
+                continue
+            # the switch lies within eps of t: step across it along the dense output
+            # (over <= eps the straddling step's interpolant is as good as any step)
+            Ql = Q.tolist()
+            dt_cross = tau_r
+            while True:
+                s_x = _dense_state(s, Ql, h, dt_cross / h)
+                kx, gx, auxx = evaluate_at(t + dt_cross, s_x)
+                if contact_mode(auxx) != mode:
+                    break
+                if dt_cross >= h:
+                    raise SimulationError("could not cross a contact switch; use 'rk4'", time=t)
+                dt_cross = min(h, 2.0 * dt_cross)
+            t_x = t + dt_cross
+            i_out = mon.emit_outputs_linear(t, s, t_x, s_x, out_grid, i_out)
+            new_loaded = loaded_mask(auxx)
+            if new_loaded != loaded:
+                record_transition(run, t + tau_r, s_x, auxx)
+                loaded = new_loaded
+            mon.check_contacts(t_x, auxx)
+            mon.track_peak(auxx)
+            t, s, k1, g1, aux1, mode = t_x, s_x, kx, gx, auxx, contact_mode(auxx)
+            continue
+        # accepted, smooth step: outputs from the dense output
+        j = i_out
+        while j < n_out and out_grid[j] <= t_end:
+            j += 1
+        if j > i_out:
+            if Q is None:
+                Q = _dense_coefficients((K1, K2, K3, K4, K5, K6, K7))
+            u = (out_grid[i_out:j] - t) / h
+            so = _dense_states(s, Q, h, u)
+            if out_grid[j - 1] >= t_end:
+                so[-1] = s_new
+            mon.out_t.extend(out_grid[i_out:j].tolist())
+            mon.out_s.extend(so.tolist() if isinstance(so, np.ndarray) else so)
+            i_out = j
+        mon.check_contacts(t_end, aux7)
+        mon.track_peak(aux7)
+        run.check_energy(t_end, s_new, P[4])
+        t, s, k1, g1, aux1 = t_end, s_new, K7, GEO[4], aux7
+        h *= 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
+    if not mon.out_t or mon.out_t[-1] < t1 - 1e-12:
+        mon.out_t.append(t1)
+        mon.out_s.append(s)
+
+
+def _locate_dense(run, s, Q, h, mode, p, geo_a, geo_b, eps):
+    """Bisect the dense output of the step [t, t + h] for the first mode change;
+    returns the bracket (tau_l, tau_r) [s after t], width <= eps / 4."""
+    f = run.dynamics
+    moving = geo_a is not geo_b
+    Q = Q.tolist()
+
+    def mode_at(tau: float) -> int:
+        u = tau / h
+        st = _dense_state(s, Q, h, u)
+        if moving:
+            geo = [
+                [ga + u * (gb - ga) for ga, gb in zip(ca, cb, strict=True)]
+                for ca, cb in zip(geo_a, geo_b, strict=True)
+            ]
+        else:
+            geo = geo_a
+        aux = []
+        f(*st, p, geo, aux)
+        run.mon.evaluations += 1
+        return contact_mode(aux)
+
+    return bisect_switch(lambda tau: mode_at(tau) != mode, 0.0, h, 0.25 * eps)
+
+
+
+# Dormand-Prince dense output (Shampine 1986), as in scipy's RK45: the state at t + u h is
+# s + h * sum_i K_i (P_i1 u + P_i2 u^2 + P_i3 u^3 + P_i4 u^4).
+_DP_DENSE = (
+    (1.0, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432),
+    (0.0, 0.0, 0.0, 0.0),
+    (0.0, 131558114200 / 32700410799, -68118460800 / 10900136933, 87487479700 / 32700410799),
+    (0.0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072),
+    (0.0, 127303824393 / 49829197408, -318862633887 / 49829197408, 701980252875 / 199316789632),
+    (0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844),
+    (0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423),
+)
+_DP_DENSE_ARRAY = np.array(_DP_DENSE)
+
+
+def _dense_coefficients(K):
+    """Q (6, 4) with Q[j, r] = sum_i K_i[j] P[i, r]."""
+    return np.array(K).T @ _DP_DENSE_ARRAY
+
+
+def _dense_state(s, Q, h, u: float):
+    """State at fraction u of the step; Q as a nested list."""
+    u2 = u * u
+    return tuple(
+        si + h * (q[0] * u + q[1] * u2 + q[2] * u2 * u + q[3] * u2 * u2) for si, q in zip(s, Q, strict=True)
+    )
+
+
+def _dense_states(s, Q, h, u: np.ndarray) -> np.ndarray:
+    """States (m, 6) at fractions u (m,) of the step."""
+    U = np.stack([u, u * u, u**3, u**4], axis=0)  # (4, m)
+    return np.asarray(s)[None, :] + h * (Q @ U).T
+

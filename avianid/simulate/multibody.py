@@ -1,0 +1,326 @@
+"""The multibody engine: every coordinate not prescribed is a state (ABA / partitioned).
+
+Dynamic runs (joint actuation ``"pd"`` / ``"elastic"``, passive joints such as the
+articulated foot's, or external forces such as wing aerodynamics).  Every coordinate not
+prescribed is a state, driven by a torque law (:mod:`avianid.dynamics.actuation`): full
+forward dynamics with Pinocchio's ABA and the contact forces as external forces on their
+links, or, when some joints stay prescribed, the partition
+``M_UU a_U = tau_U - rnea(q, v, [0_U, a_P], f_ext)_U`` (CRBA).  Contact forces enter as
+generalised forces for points on the root link and as external forces on their parent
+joint otherwise.  Free joints of massless segments get a small rotor inertia
+(``model.armature``, on a copy of the model).  The state is the full (q, v); prescribed
+entries are overwritten from the motion at every evaluation and left out of the error
+control.
+
+The light foot on ground dampers sized for the whole bird makes these runs stiff
+(eigenvalues to ~3e6 /s for the guinea fowl with massless legs): "adaptive" is then
+Radau IIA (implicit, order 5, :mod:`avianid.simulate.radau`); "rk4" works only below its
+stability limit (~1e-6 s there; measured, see the tests).  The start is static
+equilibrium with every free joint deflected under its load
+(:mod:`avianid.simulate.multibody_start`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from ..conventions import G
+from ..dynamics.actuation import (
+    DEFAULT_ARMATURE_OVER_MR2,
+    Actuation,
+    PassiveJoint,
+    critical_damping,
+    drive_torque,
+    passive_torque,
+    per_joint_values,
+)
+from ..errors import InputError, UnknownNameError
+from .inputs import _body_frame_id, _check_planar_root, _frame_ids, _model_mass, _motion_columns
+
+
+def articulated_foot_joints(
+    stiffness_n_m_per_rad: float = 4.0, damping_n_m_s_per_rad: float = 0.02
+) -> tuple[PassiveJoint, ...]:
+    """Passive spring-dampers for the articulated foot's joints (rest angle 0: flat).
+
+    Defaults assumed (no measured digit stiffness was available): 4 N m/rad lets the
+    guinea fowl's body weight on the distal digit (27.5 mm lever) bend it by ~0.1 rad;
+    0.02 N m s/rad gives a 5 ms spring time constant.
+    """
+    from ..model.urdf import FOOT_JOINTS
+
+    return tuple(PassiveJoint(n, stiffness_n_m_per_rad, damping_n_m_s_per_rad) for n in FOOT_JOINTS)
+
+
+class _Dynamic:
+    """Model, motion and torque laws of a dynamic run: validation and the Pinocchio side."""
+
+    def __init__(self, model, motion, contact_frames, body_frame, actuation: Actuation, passive):
+        m = model.copy()  # the caller's model stays read-only (armature, gravity set here)
+        m.gravity = pin.Motion(np.array([0.0, -G, 0.0]), np.zeros(3))
+        self.model = m
+        self.data = m.createData()
+        _check_planar_root(m, self.data)
+        self.motion = motion
+        self.actuation = actuation
+        self.nv = m.nv
+        names = tuple(m.names[2:])
+        self.joint_names = names
+        vidx = {n: int(m.joints[m.getJointId(n)].idx_v) for n in names}
+        motion_names = tuple(motion.joint_names)
+        by_name: dict[str, PassiveJoint] = {}
+        for pj in passive:
+            if pj.name not in vidx:
+                raise UnknownNameError("passive joint", pj.name, names)
+            if pj.name in by_name:
+                raise InputError("passive joint given twice", field="passive_joints", value=pj.name)
+            if pj.name in motion_names:
+                raise InputError(
+                    f"joint '{pj.name}' is both in the motion and passive; drop it from one",
+                    field=pj.name,
+                    value=pj.name,
+                )
+            by_name[pj.name] = pj
+        missing = [n for n in names if n not in motion_names and n not in by_name]
+        if missing:
+            raise InputError(
+                f"the motion lacks model joint(s) {', '.join(missing)}; it has: "
+                f"{', '.join(motion_names) or '(none)'} (or declare them passive_joints)",
+                field=missing[0],
+                value=missing,
+            )
+        ref = [n for n in names if n not in by_name]
+        self.ref_names = tuple(ref)
+        self.ref_columns = np.array([motion_names.index(n) for n in ref], dtype=int)
+        self.ref_v = np.array([vidx[n] for n in ref], dtype=int)
+        ref_pos = {n: i for i, n in enumerate(ref)}
+        driven = ref if actuation.dynamic else []
+        prescribed = [] if actuation.dynamic else ref
+        self.driven_names = tuple(driven)
+        self.prescribed_names = tuple(prescribed)
+        self.passive_names = tuple(n for n in names if n in by_name)
+        self.D_v = np.array([vidx[n] for n in driven], dtype=int)
+        self.D_r = np.array([ref_pos[n] for n in driven], dtype=int)
+        self.P_v = np.array([vidx[n] for n in prescribed], dtype=int)
+        self.P_r = np.array([ref_pos[n] for n in prescribed], dtype=int)
+        self.F_v = np.array([vidx[n] for n in self.passive_names], dtype=int)
+        self.F_k = np.array([by_name[n].stiffness_n_m_per_rad for n in self.passive_names])
+        self.F_c = np.array([by_name[n].damping_n_m_s_per_rad for n in self.passive_names])
+        self.F_rest = np.array([by_name[n].rest_angle_rad for n in self.passive_names])
+        self.U = np.sort(np.concatenate([np.arange(3), self.D_v, self.F_v])).astype(int)
+        self.free_names = tuple(n for n in names if n not in prescribed)
+        self.free_v = np.array([vidx[n] for n in self.free_names], dtype=int)
+        self.has_prescribed = bool(prescribed)
+        self.mass = _model_mass(m)
+        self.contact_names = tuple(contact_frames)
+        self.contacts = []  # (frame id, parent joint id, on the root)
+        for fid in _frame_ids(m, contact_frames):
+            jid = int(m.frames[fid].parentJoint)
+            self.contacts.append((fid, jid, jid == 1))
+        self.contact_joints = sorted({j for _, j, root in self.contacts if not root})
+        self.contact_joint_set = frozenset(self.contact_joints)
+        self.fext = pin.StdVec_Force()
+        for _ in range(m.njoints):
+            self.fext.append(pin.Force.Zero())
+        self.body_id = _body_frame_id(m, body_frame)
+        self._checked_motion = False
+        self.external_forces = None
+        self.last_external = []
+        self.K = self.C = np.zeros(0)
+        self.feedforward = False
+
+    # -- the motion ---------------------------------------------------------------------
+
+    def reference(self, times: np.ndarray):
+        """(q_ref, v_ref, a_ref), each (n, n_ref), of the joints that follow the motion."""
+        out = _motion_columns(self.motion, times, self.ref_columns, not self._checked_motion)
+        self._checked_motion = True
+        return out
+
+    def posture(self, qr: np.ndarray, root=(0.0, 0.0, 0.0)) -> np.ndarray:
+        """Full q with the root at ``root``, motion joints at qr and passive at rest."""
+        q = np.zeros(self.model.nq)
+        q[:3] = root
+        q[self.ref_v] = qr
+        q[self.F_v] = self.F_rest
+        return q
+
+    def contact_points(self, q: np.ndarray) -> np.ndarray:
+        """World (x, y) of every contact point at configuration q, (nc, 2)."""
+        m, d = self.model, self.data
+        pin.framesForwardKinematics(m, d, q)
+        return np.array([d.oMf[fid].translation[:2] for fid, _, _ in self.contacts])
+
+    # -- set-up at t_start ----------------------------------------------------------------
+
+    def setup(self, t0: float) -> None:
+        """Armature and damping, from the posture at t0."""
+        m = self.model
+        qr0, _, _ = self.reference(np.array([t0]))
+        q0 = self.posture(qr0[0])
+        com = pin.centerOfMass(m, self.data, q0)
+        r2 = float(com[0] ** 2 + com[1] ** 2)
+        act = self.actuation
+        if self.free_names:
+            arm = act.armature_kg_m2
+            if arm is None:
+                arm = DEFAULT_ARMATURE_OVER_MR2 * self.mass * r2
+            values = per_joint_values(arm, self.free_names, "armature_kg_m2")
+            m.armature[self.free_v] = m.armature[self.free_v] + values
+            self.data = m.createData()
+        M = pin.crba(m, self.data, q0)
+        M = np.triu(M) + np.triu(M, 1).T
+        if np.min(np.linalg.eigvalsh(M[np.ix_(self.U, self.U)])) <= 1e-12 * self.mass * max(r2, 1e-12):
+            raise InputError(
+                "the mass matrix of the free coordinates is singular (massless segments "
+                "without rotor inertia); give armature_kg_m2 > 0",
+                field="armature_kg_m2",
+                value=act.armature_kg_m2,
+            )
+        self.armature = m.armature.copy()
+        if self.driven_names:
+            self.K = per_joint_values(act.stiffness, self.driven_names, "stiffness")
+            if act.damping is None:
+                self.C = act.damping_ratio * critical_damping(self.K, np.diag(M)[self.D_v])
+            else:
+                self.C = per_joint_values(act.damping, self.driven_names, "damping")
+        self.feedforward = bool(act.feedforward and self.driven_names)
+        self.qr0 = qr0[0]
+        self.data_ff = m.createData()
+        self.set_foot_pose(np.zeros(3))
+
+    def set_foot_pose(self, root) -> None:
+        """Root pose at which the feed-forward holds the foot (and the equilibrium search
+        starts)."""
+        self.root_guess = np.asarray(root, dtype=float).copy()
+        self.q_ff = self.posture(self.qr0, self.root_guess)
+
+    # -- the dynamics -------------------------------------------------------------------
+
+    def _contact_loads(self, q, v, forces, aux, tau):
+        """Contact forces at (q, v) after forward kinematics: into tau (root points) and
+        self.fext (the others); aux receives (px, py, vt, f_t, f_n) per point."""
+        m, d = self.model, self.data
+        lwa = pin.LOCAL_WORLD_ALIGNED
+        acc = {}
+        for fid, jid, on_root in self.contacts:
+            pin.updateFramePlacement(m, d, fid)
+            p = d.oMf[fid].translation
+            vel = pin.getFrameVelocity(m, d, fid, lwa).linear
+            px, py, vx, vy = float(p[0]), float(p[1]), float(vel[0]), float(vel[1])
+            ft, fn = forces(-py, -vy, vx)
+            aux.append((px, py, vx, ft, fn))
+            if on_root:
+                tau[0] += ft
+                tau[1] += fn
+                tau[2] += (px - q[0]) * fn - (py - q[1]) * ft
+            else:
+                fx, fy, mz = acc.get(jid, (0.0, 0.0, 0.0))
+                acc[jid] = (fx + ft, fy + fn, mz + px * fn - py * ft)
+        fext = self.fext
+        for jid in self.contact_joints:
+            fx, fy, mz = acc[jid]
+            world = pin.Force(np.array([fx, fy, 0.0]), np.array([0.0, 0.0, mz]))
+            fext[jid] = d.oMi[jid].actInv(world)
+
+    def _feedforward(self, qr, vr, ar) -> np.ndarray:
+        """Inverse-dynamics torques of the reference with the foot held at its start pose."""
+        q = self.q_ff.copy()
+        v = np.zeros(self.nv)
+        a = np.zeros(self.nv)
+        ref_v = self.ref_v
+        q[ref_v], v[ref_v], a[ref_v] = qr, vr, ar
+        return pin.rnea(self.model, self.data_ff, q, v, a)[self.D_v]
+
+    def torques(self, q, v, qr, vr, ar) -> np.ndarray:
+        """Joint torques of the torque laws (nv,), root entries zero."""
+        tau = np.zeros(self.nv)
+        if self.driven_names:
+            D, Dr = self.D_v, self.D_r
+            ff = self._feedforward(qr, vr, ar) if self.feedforward else 0.0
+            tau[D] = drive_torque(qr[Dr], vr[Dr], q[D], v[D], self.K, self.C, ff)
+        if self.passive_names:
+            F = self.F_v
+            tau[F] = passive_torque(q[F], v[F], self.F_k, self.F_c, self.F_rest)
+        return tau
+
+    def evaluate(self, q, v, qr, vr, ar, forces, aux):
+        """Accelerations (nv,) at (q, v); q and v get the prescribed entries set in place."""
+        m, d = self.model, self.data
+        if self.has_prescribed:
+            q[self.P_v] = qr[self.P_r]
+            v[self.P_v] = vr[self.P_r]
+        tau = self.torques(q, v, qr, vr, ar)
+        pin.forwardKinematics(m, d, q, v)
+        self._contact_loads(q, v, forces, aux, tau)
+        if self.external_forces is not None:
+            self._add_external(q, v)
+        if not self.has_prescribed:
+            return pin.aba(m, d, q, v, tau, self.fext).copy()
+        a = np.zeros(self.nv)
+        a[self.P_v] = ar[self.P_r]
+        r = pin.rnea(m, d, q, v, a, self.fext)
+        M = pin.crba(m, d, q)
+        U = self.U
+        Muu = M[np.ix_(U, U)]
+        Muu = np.triu(Muu) + np.triu(Muu, 1).T  # crba fills the upper triangle
+        a[U] = np.linalg.solve(Muu, tau[U] - r[U])
+        return a
+
+    def _add_external(self, q, v) -> None:
+        """Add the external_forces callable's loads at (q, v) to self.fext (after the
+        contact loads; its joints' previous external entries are replaced)."""
+        ext = self.external_forces(q, v)
+        if len(ext) != self.model.njoints:
+            raise InputError(f"external_forces returned {len(ext)} forces, the model has "
+                             f"{self.model.njoints} joints", field="external_forces")
+        fext = self.fext
+        contact = self.contact_joint_set
+        items = []
+        for j in range(1, self.model.njoints):
+            f = ext[j]
+            if not np.any(f.vector):
+                if j not in contact:
+                    fext[j] = pin.Force.Zero()
+                continue
+            fext[j] = fext[j] + f if j in contact else pin.Force(f.vector)
+            items.append((j, f))
+        self.last_external = items
+
+    def external_force_world(self) -> np.ndarray:
+        """Resultant (2,) [N] in the world frame of the last external loads (after
+        evaluate(), whose forward kinematics place them)."""
+        total = np.zeros(2)
+        for j, f in self.last_external:
+            total += self.data.oMi[j].act(f).linear[:2]
+        return total
+
+    def generalised_forces(self, q, v, a) -> np.ndarray:
+        """rnea with the external forces of the last evaluate(): the generalised force each
+        coordinate needs for accelerations a (the torque law's, for free joints)."""
+        return pin.rnea(self.model, self.data, q, v, a, self.fext)
+
+    def static_residual(self, q, qr, forces) -> np.ndarray:
+        """Generalised force balance at rest in posture q (rows y, pitch and free joints):
+        gravity, contact springs and the torque laws with every velocity zero (qr: the
+        reference angles)."""
+        zero = np.zeros(self.nv)
+        tau = np.zeros(self.nv)
+        if self.driven_names:
+            D, Dr = self.D_v, self.D_r
+            tau[D] = self.K * (qr[Dr] - q[D])
+            if self.feedforward:
+                tau[D] += self._feedforward(qr, np.zeros_like(qr), np.zeros_like(qr))
+        if self.passive_names:
+            F = self.F_v
+            tau[F] = passive_torque(q[F], 0.0, self.F_k, self.F_c, self.F_rest)
+        pin.forwardKinematics(self.model, self.data, q, zero)
+        for j, _ in self.last_external:  # statics: no external loads (still air at rest)
+            self.fext[j] = pin.Force.Zero()
+        self.last_external = []
+        self._contact_loads(q, zero, forces, [], tau)
+        r = pin.rnea(self.model, self.data, q, zero, zero, self.fext)
+        rows = self.U[1:]
+        return r[rows] - tau[rows]
+

@@ -1,0 +1,183 @@
+"""One integration of the multibody engine: state the full (q, v) as a numpy array, the
+contact-switch hooks and the result assembly.  Its integrators are the generic ones of
+:mod:`avianid.simulate.integrators` (RK4) and :mod:`avianid.simulate.radau`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from ..conventions import ROOT_COORDINATES, G
+from ..dynamics.actuation import tracking_error_summary
+from ..dynamics.contact import ContactLaw
+from .monitor import RunMonitor
+from .multibody import _Dynamic
+from .result import assemble_result, ground_wrench
+
+
+class _MultibodyRun:
+    """One integration of a multibody run (the :class:`SwitchingRun` of it)."""
+
+    ADAPTIVE_METHOD = "radau"
+
+    def __init__(self, dyn: _Dynamic, law: ContactLaw, settings, toe_length: float):
+        self.engine = dyn
+        self.law = law
+        self.settings = settings
+        self.toe_length = toe_length
+        self.mon = RunMonitor(dyn.contact_names, dyn.mass, law, settings, toe_length)
+        self.log = self.mon.log
+        self.nc = len(dyn.contacts)
+        self.fast_paths = {}
+        self.forces = law.forces
+        nv = dyn.nv
+        self.nv = nv
+        # error control on free coordinates only
+        free = np.ones(2 * nv, dtype=bool)
+        free[dyn.P_v] = False
+        free[nv + dyn.P_v] = False
+        self.err_mask = free
+        self.ke_data = dyn.model.createData()
+        self._nodes = None
+
+    def deriv(self, s: np.ndarray, ref, aux=None) -> np.ndarray:
+        """ds/dt (2 nv,) at state s; ref: (q_ref, v_ref, a_ref) of the motion then; aux, if
+        a list, receives the contact entries."""
+        nv = self.nv
+        q = s[:nv].copy()
+        v = s[nv:].copy()
+        a = self.engine.evaluate(q, v, ref[0], ref[1], ref[2], self.forces, [] if aux is None else aux)
+        self.mon.evaluations += 1
+        out = np.empty(2 * nv)
+        out[:nv] = v
+        out[nv:] = a
+        return out
+
+    # -- what switching and the integrators use --------------------------------------
+
+    def pitch_rate(self, s) -> float:
+        return s[self.nv + 2]
+
+    def frozen_state(self, s) -> np.ndarray:
+        return np.array(s, dtype=float)
+
+    def nodes(self, grid: np.ndarray) -> list:
+        """The motion's (q_ref, v_ref, a_ref) at the fixed-step grid nodes."""
+        QR, VR, AR = self.engine.reference(grid)
+        self._nodes = [(QR[j], VR[j], AR[j]) for j in range(len(grid))]
+        return self._nodes
+
+    def contacts_between(self, sa, sb, u: float, j: int):
+        """State and motion linear in u between nodes j - 2 and j."""
+        ra, rb = self._nodes[j - 2], self._nodes[j]
+        s = sa + u * (sb - sa)
+        ref = tuple(x + u * (y - x) for x, y in zip(ra, rb, strict=True))
+        aux = []
+        self.deriv(s, ref, aux)
+        return s, aux
+
+    def check_state(self, t: float, s: np.ndarray) -> None:
+        """SimulationError if s is not finite or the kinetic energy runs away."""
+        if not np.all(np.isfinite(s)):
+            self.mon.fail_nonfinite(t)
+        nv = self.nv
+        ke = pin.computeKineticEnergy(self.engine.model, self.ke_data, s[:nv], s[nv:])
+        self.mon.check_kinetic_energy(t, ke, ", a larger armature or softer gains")
+
+    # -- results --------------------------------------------------------------------
+
+    def _kinematics_at(self, q, v):
+        """(CoM position (2,), CoM velocity (2,), body pitch, body pitch rate) at (q, v)."""
+        dyn = self.engine
+        m, d = dyn.model, dyn.data
+        pin.centerOfMass(m, d, q, v)
+        com = d.com[0][:2].copy()
+        vcom = d.vcom[0][:2].copy()
+        if dyn.body_id is None:
+            return com, vcom, math.nan, math.nan
+        pin.updateFramePlacement(m, d, dyn.body_id)
+        R = d.oMf[dyn.body_id].rotation
+        rate = pin.getFrameVelocity(m, d, dyn.body_id, pin.LOCAL_WORLD_ALIGNED).angular[2]
+        return com, vcom, math.atan2(R[1, 0], R[0, 0]), float(rate)
+
+    def result(self, t0: float, s0, rear: int, front: int, wall0: float):
+        dyn = self.engine
+        nv = self.nv
+        t_out = np.array(self.mon.out_t)
+        S = np.array(self.mon.out_s, dtype=float).reshape(-1, 2 * nv)
+        keep = np.concatenate([[True], np.diff(t_out) > 0])
+        t_out, S = t_out[keep], S[keep]
+        n = len(t_out)
+        QR, VR, AR = dyn.reference(t_out)
+        nc = self.nc
+        q_all = np.empty((n, nv))
+        v_all = np.empty((n, nv))
+        root_acc = np.empty((n, 3))
+        pos = np.empty((n, nc, 2))
+        force = np.empty((n, nc, 2))
+        com = np.empty((n, 2))
+        com_v = np.empty((n, 2))
+        body = np.empty(n)
+        torque = np.empty((n, nv - 3))
+        external = np.zeros((n, 2))
+        for k in range(n):
+            q = S[k, :nv].copy()
+            v = S[k, nv:].copy()
+            aux = []
+            a = dyn.evaluate(q, v, QR[k], VR[k], AR[k], self.forces, aux)
+            if dyn.external_forces is not None:
+                external[k] = dyn.external_force_world()
+            torque[k] = dyn.generalised_forces(q, v, a)[3:]
+            q_all[k], v_all[k], root_acc[k] = q, v, a[:3]
+            for i, (px, py, _, ft, fn) in enumerate(aux):
+                pos[k, i] = (px, py)
+                force[k, i] = (ft, fn)
+            com[k], com_v[k], body[k], _ = self._kinematics_at(q, v)
+        grf, moment, cop, ang = ground_wrench(pos, force, dyn.mass, self.settings.min_force_over_weight)
+        com_a = (grf + external) / dyn.mass + np.array([0.0, -G])
+        series = dict(
+            t=t_out,
+            q=q_all,
+            v=v_all,
+            root_acceleration=root_acc,
+            com_position=com,
+            com_velocity=com_v,
+            com_acceleration=com_a,
+            contact_position=pos,
+            contact_force=force,
+            grf=grf,
+            grf_moment_origin=moment,
+            cop_x=cop,
+            acceleration_angle=ang,
+            foot_pitch=q_all[:, 2].copy(),
+            body_pitch=body,
+        )
+        qr0, vr0, ar0 = dyn.reference(np.array([t0]))
+        aux0 = []
+        self.deriv(np.asarray(s0, dtype=float), (qr0[0], vr0[0], ar0[0]), aux0)
+        self.mon.evaluations -= 1  # not an integration step
+
+        def take_off_figures(s_to, t_to):
+            q, v = s_to[:nv].copy(), s_to[nv:].copy()
+            qr, vr, _ = dyn.reference(np.array([t_to]))
+            q[dyn.P_v], v[dyn.P_v] = qr[0, dyn.P_r], vr[0, dyn.P_r]
+            _, vg, pitch, rate = self._kinematics_at(q, v)
+            to = dict(speed=math.hypot(vg[0], vg[1]), angle=math.degrees(math.atan2(vg[1], vg[0])),
+                      pitch=None, rate=None)
+            if dyn.body_id is not None:
+                to["pitch"] = math.degrees(pitch)
+                to["rate"] = math.degrees(rate)
+            return to
+
+        err = QR[:, dyn.D_r] - q_all[:, dyn.D_v]
+
+        def tracking(t_to):
+            rms, emax = tracking_error_summary(t_out, err, t_to)
+            return dict(actuation=dyn.actuation.mode, tracking_rms_deg=rms, tracking_max_deg=emax)
+
+        return assemble_result(self.mon, t_out, series, aux0, rear, front, wall0, take_off_figures,
+                               ROOT_COORDINATES + dyn.joint_names, dyn.mass, summary_extra=tracking,
+                               result_extra=dict(driven_joints=dyn.driven_names, tracking_error=err,
+                                                 passive_joints=dyn.passive_names, joint_torque=torque))
