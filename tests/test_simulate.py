@@ -725,3 +725,25 @@ def test_stiff_passive_toe_joint_converges_to_the_locked_joint(leg_model):
     for coarse, fine in zip(*err, strict=True):
         assert fine < coarse / 5
     assert err[1][0] < 2e-4 and err[1][1] < 0.2
+
+
+def test_integrator_registry_names_are_what_the_settings_accept():
+    """The user-facing choices come from the registry: each is accepted by
+    SimulationSettings and resolves, for both engines, to a registered integrator; an
+    unknown name is refused with the choices listed."""
+    from avianid.simulate import INTEGRATOR_CHOICES, INTEGRATOR_FUNCTIONS, INTEGRATORS
+    from avianid.simulate.integrators import integrator_function
+
+    assert INTEGRATORS == INTEGRATOR_CHOICES == ("rk4", "adaptive")
+    assert set(INTEGRATOR_FUNCTIONS) == {"rk4", "dp5", "radau"}
+    for choice in INTEGRATOR_CHOICES:
+        assert SimulationSettings(integrator=choice).integrator == choice
+    assert integrator_function("adaptive", "dp5") is INTEGRATOR_FUNCTIONS["dp5"]
+    assert integrator_function("adaptive", "radau") is INTEGRATOR_FUNCTIONS["radau"]
+    assert integrator_function("rk4", "radau") is INTEGRATOR_FUNCTIONS["rk4"]
+    with pytest.raises(UnknownNameError) as err:
+        SimulationSettings(integrator="euler")
+    assert err.value.name == "euler"
+    assert sorted(err.value.valid) == sorted(INTEGRATOR_CHOICES)
+    for choice in INTEGRATOR_CHOICES:
+        assert choice in str(err.value)

@@ -101,7 +101,7 @@ from avianid.errors import AvianidError, InputError  # noqa: E402
 from avianid.kinematics.files import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
 from avianid.kinematics.trajectory import JointMotion, relative_to_anatomical  # noqa: E402
 from avianid.model.bird import BirdModel, load_bird  # noqa: E402
-from avianid.simulate.engine import SimulationResult, SimulationSettings, simulate  # noqa: E402
+from avianid.simulate import SimulationResult, SimulationSettings, simulate  # noqa: E402
 
 OUTPUT = HERE / "guinea_fowl_ground.csv"
 SPECIES = "guinea_fowl"
