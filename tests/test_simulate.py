@@ -618,7 +618,7 @@ def test_no_take_off_is_a_flag_not_an_error(leg_model):
     json.dumps(d)
 
 
-# ------------------------------------------------------------------ dynamic modes (issue 8)
+# ------------------------------------------------- dynamic modes (joint actuation, articulated foot)
 
 
 def test_explicit_kinematic_actuation_is_the_default_engine(leg_model):

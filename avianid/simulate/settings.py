@@ -39,9 +39,11 @@ def _positive(name: str, value, *, allow_zero: bool = False) -> None:
 class SimulationSettings:
     """How to integrate and when to give up.
 
-    integrator:   "rk4" (fixed step, the paper's reference) or "adaptive" (Dormand-Prince
-                  for kinematic runs; Radau IIA for dynamic runs, which are stiff: see
-                  :mod:`avianid.dynamics.actuation` and ``simulate``).
+    integrator:   one of :data:`avianid.simulate.integrators.INTEGRATOR_CHOICES`: "rk4"
+                  (fixed step, the paper's reference) or "adaptive", resolved through the
+                  integrator registry to the engine's adaptive method: "dp5"
+                  (Dormand-Prince) for kinematic runs, "radau" (Radau IIA) for dynamic
+                  runs, which are stiff (:mod:`avianid.simulate.multibody`).
     dt_s:         RK4 step [s] (paper: 1e-5).  Shortened slightly so it divides the span.
     rtol, atol:   adaptive error tolerances (relative; absolute in SI units of the state).
     max_step_s:   adaptive step ceiling [s].
