@@ -1,4 +1,4 @@
-"""Tests of the hybrid forward dynamics on compliant ground (avianid.simulate.engine).
+"""Tests of the hybrid forward dynamics on compliant ground (avianid.simulate).
 
 Models are inline URDFs with a planar root built here (the model layer is not used, so
 these tests exercise the engine on models that are not birds).  Gravity is set to -y on
@@ -19,15 +19,14 @@ from avianid.conventions import G
 from avianid.dynamics import SpringDamperContact
 from avianid.errors import InputError, SimulationError, UnknownNameError
 from avianid.model import ToyJumper, toy_jumper_urdf_string
-from avianid.simulate.engine import (
-    SimulationSettings,
+from avianid.simulate import SimulationSettings, simulate
+from avianid.simulate.centroidal import (
     _Engine,
     _make_dynamics,
-    _Table,
     root_acceleration_partitioned,
-    simulate,
     static_equilibrium,
 )
+from avianid.simulate.tables import _Table
 
 
 def planar_model(xml: str) -> pin.Model:
@@ -619,7 +618,7 @@ def test_no_take_off_is_a_flag_not_an_error(leg_model):
     json.dumps(d)
 
 
-# ------------------------------------------------------------------ dynamic modes (issue 8)
+# ------------------------------------------------- dynamic modes (joint actuation, articulated foot)
 
 
 def test_explicit_kinematic_actuation_is_the_default_engine(leg_model):
@@ -644,7 +643,8 @@ def test_dynamic_accelerations_satisfy_the_equations_of_motion(mode):
     joints at the motion's acceleration: the CRBA partition (kinematic leg, passive toe)
     and ABA (PD leg, passive toe)."""
     from avianid.dynamics import Actuation, PassiveJoint
-    from avianid.simulate.engine import _Dynamic, resolve_contact
+    from avianid.simulate.inputs import resolve_contact
+    from avianid.simulate.multibody import _Dynamic
 
     model = planar_model(leg_xml(toes_on_digits=True))
     act = Actuation() if mode == "hybrid" else Actuation.pd(300.0, 2.0)
@@ -725,3 +725,25 @@ def test_stiff_passive_toe_joint_converges_to_the_locked_joint(leg_model):
     for coarse, fine in zip(*err, strict=True):
         assert fine < coarse / 5
     assert err[1][0] < 2e-4 and err[1][1] < 0.2
+
+
+def test_integrator_registry_names_are_what_the_settings_accept():
+    """The user-facing choices come from the registry: each is accepted by
+    SimulationSettings and resolves, for both engines, to a registered integrator; an
+    unknown name is refused with the choices listed."""
+    from avianid.simulate import INTEGRATOR_CHOICES, INTEGRATOR_FUNCTIONS, INTEGRATORS
+    from avianid.simulate.integrators import integrator_function
+
+    assert INTEGRATORS == INTEGRATOR_CHOICES == ("rk4", "adaptive")
+    assert set(INTEGRATOR_FUNCTIONS) == {"rk4", "dp5", "radau"}
+    for choice in INTEGRATOR_CHOICES:
+        assert SimulationSettings(integrator=choice).integrator == choice
+    assert integrator_function("adaptive", "dp5") is INTEGRATOR_FUNCTIONS["dp5"]
+    assert integrator_function("adaptive", "radau") is INTEGRATOR_FUNCTIONS["radau"]
+    assert integrator_function("rk4", "radau") is INTEGRATOR_FUNCTIONS["rk4"]
+    with pytest.raises(UnknownNameError) as err:
+        SimulationSettings(integrator="euler")
+    assert err.value.name == "euler"
+    assert sorted(err.value.valid) == sorted(INTEGRATOR_CHOICES)
+    for choice in INTEGRATOR_CHOICES:
+        assert choice in str(err.value)
