@@ -80,6 +80,14 @@ def _without_paths_and_timings(d: dict) -> dict:
     return {k: v for k, v in d.items() if k not in PATH_KEYS and "wall" not in k}
 
 
+def _setuptools_major() -> int:
+    """Major version of this environment's setuptools (0 when it has none)."""
+    try:
+        return int(metadata.version("setuptools").split(".")[0])
+    except (metadata.PackageNotFoundError, ValueError):
+        return 0
+
+
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory) -> Path:
     """The wheel built from a clean copy of the checkout."""
@@ -89,7 +97,7 @@ def wheel(tmp_path_factory) -> Path:
     cmd = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet", "-w", str(out), str(source)]
     # The build backend must satisfy pyproject's build-system.requires; when this environment
     # has it, build offline against it, else let pip fetch it into an isolated build env.
-    if int(metadata.version("setuptools").split(".")[0]) >= 77:
+    if _setuptools_major() >= 77:
         cmd.insert(4, "--no-build-isolation")
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stdout + r.stderr
