@@ -29,9 +29,9 @@ from avianid.dynamics import (
 from avianid.dynamics.actuation import critical_damping
 from avianid.errors import InputError, SimulationError, UnknownNameError
 from avianid.kinematics import JointMotion
+from avianid.kinematics.synthetic import _SYNTHETIC, synthetic_motion
 from avianid.model import load_bird
 from avianid.simulate import SimulationSettings, simulate
-from avianid.studies.sweep import _SYNTHETIC, synthetic_motion
 
 ADAPTIVE = SimulationSettings(integrator="adaptive", t_end_s=0.1)
 
@@ -366,6 +366,16 @@ def test_sweep_ground_case_with_actuation_and_foot(bird, motion):
     direct = simulate(bird.model, motion, "firm", settings=ADAPTIVE, actuation=Actuation.elastic(1e3))
     assert out["take_off_speed_m_s"] == pytest.approx(direct.summary.take_off_speed_m_s, rel=1e-12)
     assert out["actuation"] == "elastic" and out["tracking_rms_deg"] > 0
+    # without an integrator the case is the ground job's dynamic run: the adaptive one
+    auto = sweep.spec_from_dict(
+        {
+            "job": "ground",
+            "base": {"kinematics": "synthetic", "t_end_s": 0.1, "actuation": "elastic", "joint_stiffness": 1e3},
+            "case": [{"label": "stiff springs, integrator left to the job"}],
+        }
+    )
+    assert auto.cases[0].params == spec.cases[0].params  # the case run above, same id
+    assert auto.cases[0].case_id == spec.cases[0].case_id
     bad = sweep.spec_from_dict(
         {
             "job": "ground",

@@ -17,6 +17,8 @@ import pytest
 from avianid.errors import InputError
 from avianid.model import load_species
 from avianid.studies import sweep
+from avianid.studies.sweep.files import _locked
+from avianid.studies.sweep.runner import _Progress
 
 from .conftest import ROOT
 
@@ -307,7 +309,7 @@ def test_one_sweep_at_a_time_per_output_directory(tmp_path):
                                  "grid": {"wings": [False]}})
     out = tmp_path / "out"
     out.mkdir()
-    with sweep._locked(out), pytest.raises(InputError) as info:
+    with _locked(out), pytest.raises(InputError) as info:
         sweep.run_sweep(spec, out, workers=0, progress=False)
     assert info.value.field == "out"
     assert not case_files(out)
@@ -315,13 +317,13 @@ def test_one_sweep_at_a_time_per_output_directory(tmp_path):
 
 def test_progress_bar_counts_cases_and_failures():
     buf = io.StringIO()
-    bar = sweep._Progress(4, buf, True)
+    bar = _Progress(4, buf, True)
     for failed in (False, True, False, False):
         bar.update(failed)
     lines = buf.getvalue().splitlines()
     assert len(lines) == 4 and lines[-1].startswith("sweep [" + "#" * 24 + "] 4/4 (1 failed)")
     quiet = io.StringIO()
-    sweep._Progress(4, quiet, False).update()
+    _Progress(4, quiet, False).update()
     assert quiet.getvalue() == ""
 
 
@@ -384,7 +386,22 @@ def test_perch_aerodynamics_add_the_aero_support_wrench():
     np.testing.assert_allclose(wet.reactions.force_world, r.force_world + dw[:, :2],
                                rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(dry.reactions.force_world, r.force_world, rtol=1e-12)
-    assert np.all(np.isnan(wet.reactions.joint_torques))  # not recomputed: not faked
+
+
+def test_perch_aerodynamics_keep_the_kinematic_joint_torques():
+    """The perch job with aerodynamics (run_perch(aero=...)) keeps the joint torques of the
+    kinematics, as the CLI's perch job does, instead of NaN."""
+    from avianid.dynamics import WingAeroParams
+    from avianid.jobs import run_perch
+
+    spec = sweep.spec_from_dict({"job": "perch", "base": {"kinematics": "synthetic"},
+                                 "grid": {"aerodynamics": [False, True]}})
+    dry, wet = (sweep.perch_case_result(c.params) for c in spec.cases)
+    assert np.all(np.isfinite(wet.reactions.joint_torques))
+    np.testing.assert_array_equal(wet.reactions.joint_torques, dry.reactions.joint_torques)
+    direct = run_perch(dry.bird, dry.trajectory, sweep.SYNTHETIC_TOE_OFF_S, aero=WingAeroParams())
+    assert sweep.run_perch_case(spec.cases[1].params)["peak_vertical_force_over_weight"] == (
+        direct.summary["peak_vertical_force_over_weight"])
 
 
 def test_ground_case_matches_a_direct_simulation():
@@ -410,6 +427,27 @@ def test_ground_case_matches_a_direct_simulation():
     i = int(np.flatnonzero(res.t <= s.take_off_time_s)[-1])
     assert out["foot_pitch_at_take_off_deg"] == pytest.approx(math.degrees(res.foot_pitch[i]))
     assert out["total_mass_kg"] == pytest.approx(load_species("guinea_fowl").mass_kg)
+
+
+def test_ground_case_integrator_is_the_ground_jobs_choice():
+    """A case that leaves ``integrator`` unset runs what the ground job would choose
+    (GroundOptions.resolved_integrator): rk4 for the paper's kinematic model (ids as before),
+    adaptive for a dynamic run; a case that sets it keeps it."""
+    from avianid.jobs.ground import GroundOptions
+    from avianid.jobs.inputs import ModelOptions
+
+    spec = sweep.spec_from_dict({"job": "ground", "base": {"kinematics": "synthetic"},
+                                 "case": [{}, {"actuation": "elastic", "joint_stiffness": 1e3},
+                                          {"foot": "articulated"},
+                                          {"foot": "articulated", "integrator": "rk4"}]})
+    assert [c.params["integrator"] for c in spec.cases] == ["rk4", "adaptive", "adaptive", "rk4"]
+    assert GroundOptions(model=ModelOptions(foot="articulated")).resolved_integrator() == "adaptive"
+    # the kinematic case's parameters (and so its id) are those of an explicit rk4 case
+    explicit = sweep.spec_from_dict({"job": "ground", "base": {"kinematics": "synthetic",
+                                                               "integrator": "rk4"},
+                                     "case": [{}]})
+    assert explicit.cases[0].case_id == spec.cases[0].case_id
+    assert "integrator" in spec.swept
 
 
 def test_bench_sweep_reports_rates():

@@ -1,4 +1,4 @@
-"""The joint-compliance experiment of GitHub issue 8: does compliance cure the stutter?
+"""The joint-compliance experiment: does compliance cure the stutter?
 
 The paper (sections 3, 4.1, 5) attributes the simulated stutter (all contact lost and
 regained before take-off) and the force spikes on firm ground to rigid, kinematically
@@ -56,8 +56,8 @@ same compliance, no sag)."""
 def _motion(kinematics, cutoff_hz: float | None):
     """(motion, description) of a trial name / path, "synthetic" or a motion object; leg
     joints only (the experiment's models have no wings)."""
+    from ..kinematics.synthetic import SYNTHETIC, synthetic_motion
     from ..kinematics.trials import load_trial
-    from .sweep import SYNTHETIC, synthetic_motion
 
     if hasattr(kinematics, "evaluate"):
         return kinematics, "<motion object>"
@@ -140,7 +140,7 @@ def joint_compliance_experiment(
     keep_results: bool = False,
     armature_kg_m2: float | None = None,
 ) -> dict:
-    """Run the issue-8 experiment; returns a JSON-ready dict of the findings.
+    """Run the joint-compliance experiment; returns a JSON-ready dict of the findings.
 
     kinematics: a bundled trial name, a kinematics file path, "synthetic" (a made-up
     extension that does not stutter: for tests only) or a motion object.  ground: preset
@@ -231,7 +231,7 @@ def joint_compliance_experiment(
 
 
 def summarise_findings(doc: dict) -> dict:
-    """The answers to issue 8 from an experiment dict.
+    """The experiment's answers (does compliance cure the stutter?) from an experiment dict.
 
     stutter_rigid: the rigid model stutters.  joint_springs, per spring variant:
     stutter_free_below_n_m_per_rad (and _over_mgl), the largest swept stiffness at and
@@ -321,7 +321,7 @@ def pd_convergence_study(
     t_end_s: float | None = None,
     cutoff_hz: float | None = None,
 ) -> dict:
-    """PD tracking at rising gains against the kinematic run (issue 8's convergence check).
+    """PD tracking at rising gains against the kinematic run (the experiment's convergence check).
 
     Returns {"inputs", "kinematic": figures, "runs": [{gain, feedforward, figures with the
     take-off changes}], "within_paper_figures_from_n_m_per_rad": {"pd": K or None,

@@ -1,0 +1,242 @@
+"""Running a sweep: in this process, on a pool of spawned processes, or on a Dask cluster.
+
+``workers=0`` runs the cases in this process; ``workers=N`` uses a pool of N spawned
+processes (Pinocchio objects are not picklable, so every worker builds its models from the
+plain parameter dict); ``scheduler=ADDRESS`` submits the same function to an existing Dask
+distributed cluster (the workers need avianid installed; they do not need to share the
+file system, since the client writes the files).  One sweep at a time may write to an
+output directory (an advisory lock, released by the OS even if the process is killed).
+
+A sweep that is killed loses at most the cases in flight, and re-running it skips every
+case that already has a file.  Cases that failed are skipped too (an error is a
+deterministic function of the parameters and the code) unless ``retry_failed`` is set.
+Changing the code does not change the ids: use a fresh output directory after changing the
+toolkit.  ``OUT/spec.json`` is the resolved spec (case order, ids, parameters).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ...errors import InputError
+from .cases import run_case
+from .files import _atomic_write, _locked, read_case, write_table
+from .spec import SweepCase, SweepSpec
+
+
+@dataclass(frozen=True)
+class SweepReport:
+    """What a sweep run did: counts of cases (``ran`` = run now, ``skipped`` = already done,
+    ``failed`` = status error among all cases, ``not_run`` = lost to a broken worker or an
+    interruption), the output directory and wall time [s]."""
+
+    out_dir: str
+    n_cases: int
+    ran: int
+    skipped: int
+    failed: int
+    not_run: int
+    elapsed_s: float
+    backend: str
+    problems: tuple[str, ...] = field(default=())
+
+    @property
+    def ok(self) -> bool:
+        return self.failed == 0 and self.not_run == 0
+
+    def to_dict(self) -> dict:
+        return {"out_dir": self.out_dir, "n_cases": self.n_cases, "ran": self.ran,
+                "skipped": self.skipped, "failed": self.failed, "not_run": self.not_run,
+                "elapsed_s": self.elapsed_s, "backend": self.backend,
+                "problems": list(self.problems), "table": str(Path(self.out_dir) / "table.csv")}
+
+
+class _Progress:
+    """A one-line progress bar on a stream (redrawn in place on a terminal, a line per
+    tenth otherwise)."""
+
+    def __init__(self, total: int, stream, enabled: bool):
+        self.total, self.stream, self.enabled = total, stream, enabled and total > 0
+        self.done = self.failed = 0
+        self.t0 = time.perf_counter()
+        self.tty = bool(getattr(stream, "isatty", lambda: False)())
+        self._last_tenth = -1
+
+    def update(self, failed: bool = False) -> None:
+        self.done += 1
+        self.failed += bool(failed)
+        if not self.enabled:
+            return
+        tenth = 10 * self.done // self.total
+        if not self.tty and tenth == self._last_tenth and self.done < self.total:
+            return
+        self._last_tenth = tenth
+        el = time.perf_counter() - self.t0
+        eta = el / self.done * (self.total - self.done)
+        width = 24
+        fill = width * self.done // self.total
+        line = (f"sweep [{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total}"
+                f"{f' ({self.failed} failed)' if self.failed else ''}  {el:.1f} s, "
+                f"eta {eta:.1f} s")
+        self.stream.write(("\r" + line + ("\n" if self.done == self.total else ""))
+                          if self.tty else line + "\n")
+        self.stream.flush()
+
+
+def _run_serial(job, todo, sink):
+    for case in todo:
+        sink(case, run_case(job, case.params, case.case_id))
+
+
+def _exit_with_parent(parent_pid: int) -> None:
+    """Pool worker initializer: leave when the driving process dies (a SIGKILL gives it no
+    chance to shut the pool down, and an idle worker would wait on its queue forever)."""
+    import threading
+
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(0.5)
+        os._exit(0)
+
+    threading.Thread(target=watch, name="avianid-parent-watch", daemon=True).start()
+
+
+def _run_pool(job, todo, sink, workers: int, problems: list):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
+    # spawn, not fork: the driving process may hold threads (Dask, a notebook kernel) that
+    # a fork would copy in a locked state.
+    ctx = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
+                               initializer=_exit_with_parent, initargs=(os.getpid(),))
+    broken = 0
+    try:
+        futures = {pool.submit(run_case, job, c.params, c.case_id): c for c in todo}
+        for fut in as_completed(futures):
+            try:
+                rec = fut.result()
+            except BrokenProcessPool:
+                broken += 1
+                continue
+            except Exception as err:  # noqa: BLE001 - not the case's fault (run_case catches)
+                problems.append(f"case {futures[fut].index + 1}: {type(err).__name__}: {err}")
+                continue
+            sink(futures[fut], rec)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    if broken:
+        problems.append(
+            f"{broken} case(s) not run: a worker process died (killed, out of memory, or it "
+            "could not start: a script that runs a sweep needs the "
+            "`if __name__ == \"__main__\":` guard of multiprocessing, or use workers=0)")
+
+
+def _run_dask(job, todo, sink, address: str, problems: list):
+    try:
+        from distributed import Client, as_completed
+    except ImportError as err:
+        raise InputError("a Dask scheduler needs the 'distributed' package "
+                         "(pip install 'dask[distributed]')", field="scheduler") from err
+    try:
+        client = Client(address, timeout="20s", set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as err:
+        raise InputError(f"cannot connect to the Dask scheduler: {err}", field="scheduler",
+                         value=address) from err
+    with client:
+        # keys from case ids: resubmitting a case the cluster already holds reuses it
+        futures = {client.submit(run_case, job, c.params, c.case_id,
+                                 key=f"avianid-case-{c.case_id}", pure=False): c
+                   for c in todo}
+        for fut in as_completed(list(futures), loop=client.loop):
+            try:
+                rec = fut.result()
+            except Exception as err:  # noqa: BLE001 - worker lost, not the case's fault
+                problems.append(f"case {futures[fut].index + 1}: {type(err).__name__}: {err}")
+                continue
+            sink(futures[fut], rec)
+
+
+def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = None,
+              scheduler: str | None = None, retry_failed: bool = False,
+              progress: bool = True, stream=None) -> SweepReport:
+    """Run every case of ``spec`` not yet done in ``out_dir``, then rebuild the table.
+
+    ``workers``: 0 = in this process, N >= 1 = a pool of N spawned processes (so a script
+    calling this needs the usual ``if __name__ == "__main__":`` guard), None = one per CPU
+    (at most one per case).  ``scheduler``: address of a Dask distributed scheduler (then
+    ``workers`` is ignored).  ``retry_failed``: re-run cases recorded as errors.
+    """
+    stream = sys.stderr if stream is None else stream
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError("exists and is not a directory", source=str(out), field="out")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 0):
+        raise InputError("must be an integer >= 0", field="workers", value=workers)
+    cases_dir = out / "cases"
+    cases_dir.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    with _locked(out):
+        for stale in cases_dir.glob(".*.tmp"):  # left by a killed run; we hold the lock
+            stale.unlink(missing_ok=True)
+        _atomic_write(out / "spec.json", json.dumps(
+            {"job": spec.job, "description": spec.description, "source": spec.source,
+             "swept": list(spec.swept),
+             "cases": [{"case": c.index + 1, "case_id": c.case_id, "label": c.label,
+                        "params": c.params, "input_files": c.input_files}
+                       for c in spec.cases]},
+            indent=1, allow_nan=False) + "\n")
+        todo, skipped = [], 0
+        for c in spec.cases:
+            rec = read_case(out, c.case_id)
+            done = rec is not None and rec.get("params") == c.params and (
+                rec["status"] == "ok" or (rec["status"] == "error" and not retry_failed))
+            if done:
+                skipped += 1
+            else:
+                todo.append(c)
+        bar = _Progress(len(todo), stream, progress)
+        ran = 0
+
+        def sink(case: SweepCase, rec: dict) -> None:
+            nonlocal ran
+            rec = {**rec, "input_files": case.input_files}
+            _atomic_write(cases_dir / f"{case.case_id}.json",
+                          json.dumps(rec, indent=1, allow_nan=False) + "\n")
+            ran += 1
+            bar.update(failed=rec["status"] != "ok")
+
+        problems: list[str] = []
+        if not todo:
+            backend = "none"
+        elif scheduler:
+            backend = f"dask {scheduler}"
+            _run_dask(spec.job, todo, sink, scheduler, problems)
+        else:
+            n = (os.cpu_count() or 1) if workers is None else workers
+            n = min(n, len(todo))
+            if n == 0:
+                backend = "serial"
+                _run_serial(spec.job, todo, sink)
+            else:
+                backend = f"{n} local process{'es' if n > 1 else ''}"
+                _run_pool(spec.job, todo, sink, n, problems)
+        write_table(spec, out)
+        records = [read_case(out, c.case_id) for c in spec.cases]
+    failed = sum(1 for r in records if r is not None and r["status"] == "error")
+    not_run = sum(1 for r in records if r is None)
+    return SweepReport(out_dir=str(out), n_cases=len(spec.cases), ran=ran, skipped=skipped,
+                       failed=failed, not_run=not_run, elapsed_s=time.perf_counter() - t0,
+                       backend=backend, problems=tuple(problems))
+
+
+def default_out_dir(spec_path: str | Path) -> Path:
+    """``./sweep_<spec name>`` in the current directory."""
+    return Path(f"sweep_{Path(spec_path).stem}")

@@ -1,0 +1,313 @@
+"""Sweep specs: reading and validating the TOML, expanding it into cases with stable ids.
+
+A spec is a TOML file::
+
+    job = "ground"              # or "perch"
+    species = "guinea_fowl"     # shorthand for base.species
+    description = "free text"   # optional
+
+    [base]                      # fixed parameters of every case
+    stiffness = "firm"
+
+    [grid]                      # Cartesian product, first key slowest
+    dt = [1e-5, 5e-6]
+
+    [[case]]                    # and/or an explicit list; each may carry a text label
+    label = "heavy"
+    mass_scale = 8.0
+
+With both ``[[case]]`` and ``[grid]`` every listed case is combined with every grid point.
+Every key is checked against :data:`~.parameters.PARAMETERS` (type, range, which jobs accept
+it) before any case runs; an error names the key (``InputError.field``) and the spec file.
+
+A ground case that does not set ``integrator`` gets the one the ground job would choose
+(:meth:`avianid.jobs.ground.GroundOptions.resolved_integrator`: rk4 for the paper's
+kinematic model, adaptive for a dynamic run), written into its parameters, so the table
+and the id say which integrator ran.
+
+Each case has a deterministic id: a hash of the job name, the canonical JSON of all its
+parameters (the job's defaults filled in) and the SHA-256 of the species and kinematics
+files they name, so the id does not depend on how the spec is written, on the order of
+cases, or on the machine, and an edited input file gives new cases.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from itertools import product
+from pathlib import Path
+from typing import Any
+
+from ..._paths import SWEEPS_DIR
+from ...errors import InputError, UnknownNameError
+from ...kinematics.synthetic import SYNTHETIC
+from .parameters import JOB_NAMES, PARAMETERS, job_parameters, kinematics_file
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+_TOP_KEYS = ("job", "species", "description", "base", "grid", "case")
+
+
+def canonical_json(obj) -> str:
+    """Deterministic JSON (sorted keys, no spaces, shortest round-trip floats)."""
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def case_id(job: str, params: Mapping[str, Any],
+            input_files: Mapping[str, str] | None = None) -> str:
+    """Deterministic id of a case: 16 hex digits of SHA-256.
+
+    job: "perch" or "ground".
+    params: every parameter of the case (JSON types).
+    input_files: parameter -> SHA-256 of the file it names, so editing a species or
+        kinematics file gives new ids instead of stale results.
+    """
+    text = canonical_json({"job": job, "params": dict(params),
+                           "input_files": dict(input_files or {})})
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+def _input_file(kind: str, value: str) -> Path | None:
+    """The file a species or kinematics value names (None for the synthetic trial)."""
+    from ...model.morphology import SPECIES_DIR
+
+    if kind == "species":
+        return Path(value) if value.endswith(".toml") else SPECIES_DIR / f"{value}.toml"
+    return None if value == SYNTHETIC else kinematics_file(value)
+
+
+def _file_digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _check_wing_columns(cases, source: str) -> None:
+    """A model with wings needs wing kinematics (wing columns, or the x_wing_* parameters
+    of the sinusoidal wing model): check each kinematics file once, now."""
+    from ...kinematics.trials import load_trial
+
+    for name in sorted({c.params["kinematics"] for c in cases if c.params["wings"]}):
+        if name == SYNTHETIC:
+            continue
+        if not load_trial(kinematics_file(name), wings=True).has_wings:
+            raise InputError(f"the kinematics {name!r} have no wing motion (no wing columns, "
+                             "no x_wing_* parameters), so the model cannot have wings; set "
+                             "wings = false", source=source, field="wings", value=True)
+
+
+def _resolve_integrators(job: str, points: list[dict]) -> None:
+    """Fill in the ground job's own choice where a case leaves ``integrator`` unset."""
+    if job != "ground":
+        return
+    from .cases import ground_options
+
+    for params in points:
+        if params["integrator"] is None:
+            params["integrator"] = ground_options(params).resolved_integrator()
+
+
+@dataclass(frozen=True)
+class SweepCase:
+    """One case of a sweep.
+
+    index: 0-based position in the spec.
+    params: every parameter of the job, defaults filled in, JSON types.
+    case_id: see :func:`case_id`.
+    label: free text, not part of the id.
+    input_files: SHA-256 of the species / kinematics files the parameters name, by
+        parameter.
+    """
+
+    index: int
+    params: dict
+    case_id: str
+    label: str = ""
+    input_files: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep: the job, its cases in spec order and which parameters vary."""
+
+    job: str
+    cases: tuple[SweepCase, ...]
+    swept: tuple[str, ...]
+    source: str
+    description: str = ""
+
+    def __post_init__(self):
+        if self.job not in JOB_NAMES:
+            raise UnknownNameError("sweep job", self.job, JOB_NAMES)
+        if not self.cases:
+            raise InputError("the sweep has no cases", source=self.source, field="grid")
+        ids = [c.case_id for c in self.cases]
+        if len(set(ids)) != len(ids):
+            raise InputError("duplicate case ids", source=self.source, field="case")
+
+
+def bundled_specs() -> list[str]:
+    """Names of the bundled sweep specs (stems of ``data/sweeps/*.toml``)."""
+    return sorted(p.stem for p in SWEEPS_DIR.glob("*.toml"))
+
+
+def _find_spec_file(path_or_name: str | Path) -> Path:
+    p = Path(path_or_name)
+    if p.suffix == ".toml" or p.exists():
+        if not p.is_file():
+            raise InputError("sweep spec not found", source=str(p))
+        return p
+    bundled = SWEEPS_DIR / f"{path_or_name}.toml"
+    if not bundled.is_file():
+        raise UnknownNameError("bundled sweep spec", str(path_or_name), bundled_specs())
+    return bundled
+
+
+def load_spec(path_or_name: str | Path) -> SweepSpec:
+    """Read and validate a sweep spec.
+
+    path_or_name: a TOML path or a bundled spec name (:func:`bundled_specs`).
+    """
+    path = _find_spec_file(path_or_name)
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"not valid TOML: {err}", source=str(path)) from err
+    return spec_from_dict(doc, source=str(path), base_dir=path.parent)
+
+
+def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
+                   base_dir: Path | None = None) -> SweepSpec:
+    """Validate a parsed spec into a :class:`SweepSpec`.
+
+    doc: the TOML document as a dict.
+    source: the spec's name in error messages.
+    base_dir: directory relative file paths in the spec are taken from.
+
+    Every key is checked before anything runs; errors are :class:`InputError` with
+    ``field`` = the key.
+    """
+    for key in doc:
+        if key not in _TOP_KEYS:
+            raise InputError(f"unknown top-level key; valid: {', '.join(_TOP_KEYS)}",
+                             source=source, field=key)
+    job = doc.get("job")
+    if not isinstance(job, str):
+        raise InputError(f"required: job = one of {', '.join(JOB_NAMES)}", source=source,
+                         field="job", value=job)
+    if job not in JOB_NAMES:
+        raise InputError(f"unknown job {job!r}; valid: {', '.join(JOB_NAMES)}",
+                         source=source, field="job", value=job)
+    description = doc.get("description", "")
+    if not isinstance(description, str):
+        raise InputError("must be a string", source=source, field="description")
+    accepted = {p.name: p for p in job_parameters(job)}
+
+    def table(key: str) -> dict:
+        value = doc.get(key, {})
+        if not isinstance(value, dict):
+            raise InputError(f"must be a table [{key}]", source=source, field=key)
+        return dict(value)
+
+    def check(name: str, value, where: str):
+        p = PARAMETERS.get(name)
+        if p is None:
+            raise InputError(f"unknown parameter (in {where}); parameters of the {job} job: "
+                             f"{', '.join(accepted)}", source=source, field=name, value=value)
+        if name not in accepted:
+            raise InputError(f"parameter not accepted by the {job} job (in {where}); it "
+                             f"applies to: {', '.join(p.jobs)}", source=source, field=name,
+                             value=value)
+        return p.check(value, where=where, source=source, base_dir=base_dir)
+
+    base = table("base")
+    if "species" in doc:
+        if "species" in base:
+            raise InputError("given both at the top level and in [base]", source=source,
+                             field="species")
+        base["species"] = doc["species"]
+    base = {k: check(k, v, "[base]") for k, v in base.items()}
+
+    grid_doc = table("grid")
+    if "grid" in doc and not grid_doc:
+        raise InputError("[grid] is empty: give each swept parameter a list of values",
+                         source=source, field="grid")
+    grid: dict[str, list] = {}
+    for key, values in grid_doc.items():
+        if key in base:
+            raise InputError("given in both [base] and [grid]", source=source, field=key)
+        if not isinstance(values, list):
+            raise InputError(f"a [grid] entry must be a list of values, got {values!r}; put "
+                             "fixed values in [base]", source=source, field=key, value=values)
+        if not values:
+            raise InputError("empty list in [grid]: give at least one value", source=source,
+                             field=key, value=values)
+        grid[key] = [check(key, v, f"[grid] {key}[{i}]") for i, v in enumerate(values)]
+
+    raw_cases = doc.get("case", [])
+    if not isinstance(raw_cases, list) or not all(isinstance(c, dict) for c in raw_cases):
+        raise InputError("must be an array of tables [[case]]", source=source, field="case")
+    if "case" in doc and not raw_cases:
+        raise InputError("[[case]] list is empty", source=source, field="case")
+    listed: list[tuple[dict, str]] = []
+    for i, raw in enumerate(raw_cases, start=1):
+        label = raw.get("label", "")
+        if not isinstance(label, str):
+            raise InputError(f"must be a string (in [[case]] {i})", source=source,
+                             field="label", value=label)
+        entries = {}
+        for key, value in raw.items():
+            if key == "label":
+                continue
+            if key in grid:
+                raise InputError(f"given in both [[case]] {i} and [grid]", source=source,
+                                 field=key)
+            entries[key] = check(key, value, f"[[case]] {i}")
+        listed.append((entries, label))
+    if not grid and not listed:
+        raise InputError("the spec defines no cases: add a [grid] of values or [[case]] "
+                         "tables", source=source, field="grid")
+    listed = listed or [({}, "")]
+
+    defaults = {p.name: p.default_for(job) for p in accepted.values()}
+    points = [{**defaults, **base, **entries, **dict(zip(grid, point, strict=True))}
+              for entries, _ in listed for point in product(*grid.values())]
+    labels = [label for _, label in listed for _ in product(*grid.values())]
+    _resolve_integrators(job, points)
+    # Defaults that name files (the bundled trial) must exist too, before anything runs;
+    # the files' contents enter the case ids.
+    files = [p for p in accepted.values() if p.kind in ("species", "kinematics")]
+    digests: dict[tuple[str, str], str] = {}
+    for p in files:
+        for value in sorted({params[p.name] for params in points}):
+            p.check(value, where="the job's defaults" if value == p.default_for(job)
+                    else "the spec", source=source, base_dir=base_dir)
+            path = _input_file(p.kind, value)
+            if path is not None:
+                digests[p.name, value] = _file_digest(path)
+    cases: list[SweepCase] = []
+    seen: dict[str, int] = {}
+    for params, label in zip(points, labels, strict=True):
+        used = {p.name: digests[p.name, params[p.name]] for p in files
+                if (p.name, params[p.name]) in digests}
+        cid = case_id(job, params, used)
+        if cid in seen:
+            raise InputError(f"case {len(cases) + 1} has the same parameters as case "
+                             f"{seen[cid] + 1}; remove one", source=source, field="case")
+        seen[cid] = len(cases)
+        cases.append(SweepCase(index=len(cases), params=params, case_id=cid, label=label,
+                               input_files=used))
+    _check_wing_columns(cases, source)
+    for c in cases:
+        if c.params.get("aerodynamics") and not c.params.get("wings"):
+            raise InputError(f"case {c.index + 1} asks for aerodynamics without wings; set "
+                             "wings = true", source=source, field="aerodynamics")
+    swept = tuple(p for p in accepted
+                  if len({canonical_json(c.params[p]) for c in cases}) > 1)
+    return SweepSpec(job=job, cases=tuple(cases), swept=swept, source=source,
+                     description=description)
