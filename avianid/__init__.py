@@ -23,24 +23,22 @@ from .dynamics.inverse import Reactions, support_reactions
 from .errors import AvianidError, InputError, MorphologyError, SimulationError, UnknownNameError
 from .jobs.ground import GroundResult, run_ground, simulation_options, simulation_windows
 from .jobs.perch import PerchResult, run_perch
-from .kinematics.files import (
-                       KinematicsFile,
-                       KinematicsMetadata,
-                       read_kinematics,
-                       read_landmarks,
-                       read_mot,
-                       write_kinematics,
-                       write_mot,
-)
-from .kinematics.trajectory import (
+from .kinematics import (
                        DigitisingWarning,
                        JointMotion,
+                       KinematicsFile,
+                       KinematicsMetadata,
                        Trajectory,
                        absolute_to_relative,
                        anatomical_to_relative,
                        landmarks_to_angles,
+                       read_kinematics,
+                       read_landmarks,
+                       read_mot,
                        relative_to_absolute,
                        relative_to_anatomical,
+                       write_kinematics,
+                       write_mot,
 )
 from .kinematics.trials import Trial, bundled_trials, load_trial
 from .kinematics.wing import WingKinematicsParams, wing_motion

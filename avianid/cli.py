@@ -123,7 +123,8 @@ def _cmd_stability_map(args) -> int:
 def _cmd_kinematics(args) -> int:
     import numpy as np
 
-    from .kinematics.files import read_kinematics, write_mot
+    from .kinematics.csv_file import read_kinematics
+    from .kinematics.mot import write_mot
 
     kf = read_kinematics(args.file)
     motion = kf.motion(cutoff_hz=args.cutoff_hz)
@@ -155,8 +156,9 @@ def _cmd_kinematics(args) -> int:
 
 
 def _cmd_landmarks(args) -> int:
-    from .kinematics.files import KinematicsFile, KinematicsMetadata, read_landmarks, write_kinematics
-    from .kinematics.trajectory import landmarks_to_angles
+    from .kinematics.csv_file import KinematicsFile, KinematicsMetadata, write_kinematics
+    from .kinematics.landmark_files import read_landmarks
+    from .kinematics.landmarks import landmarks_to_angles
 
     lm = read_landmarks(args.file, fps=args.fps, facing=args.facing, y_axis=args.y_axis)
     ang = landmarks_to_angles(lm, max_length_variation=args.max_length_variation)

@@ -1,4 +1,4 @@
-"""Tests of avianid.kinematics.files: kinematics files, OpenSim .mot, digitised landmarks, bad input."""
+"""Tests of the kinematics file modules (csv_file, mot, landmark_files): bad input included."""
 
 import math
 import re
@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 import pytest
 
-import avianid.kinematics.files as aio
+import avianid.kinematics.csv_file as aio
 from avianid.conventions import LEG_JOINTS
 from avianid.errors import InputError
 from avianid.kinematics import (

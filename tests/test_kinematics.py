@@ -1,4 +1,4 @@
-"""Tests of avianid.kinematics.trajectory: trajectories, conventions, landmarks, splines and smoothing.
+"""Tests of avianid.kinematics: trajectories, angle conventions, landmarks, splines, smoothing.
 
 Every physics quantity is checked against something computed independently here: closed-form
 derivatives of a sum of sines, geometry of digitised points built in the test, convergence

@@ -1,30 +1,30 @@
 """Joint kinematics: trajectories, angle conventions, splines, landmarks, wing motion, files and trials."""
 
-from .files import (
-    KinematicsFile,
-    KinematicsMetadata,
-    read_kinematics,
-    read_landmarks,
-    read_mot,
-    write_kinematics,
-    write_mot,
-)
-from .trajectory import (
+from .angles import (
     ABSOLUTE_SEGMENTS,
     DEFAULT_LIMITS,
-    LANDMARK_NAMES,
-    DigitisingWarning,
-    JointMotion,
-    Landmarks,
-    Trajectory,
     absolute_to_relative,
     anatomical_to_relative,
     check_limits,
-    landmarks_to_angles,
     relative_to_absolute,
     relative_to_anatomical,
+)
+from .csv_file import (
+    KinematicsFile,
+    KinematicsMetadata,
+    read_kinematics,
+    write_kinematics,
+)
+from .landmark_files import read_landmarks
+from .landmarks import (
+    LANDMARK_NAMES,
+    DigitisingWarning,
+    Landmarks,
+    landmarks_to_angles,
     segment_lengths,
 )
+from .mot import read_mot, write_mot
+from .trajectory import JointMotion, Trajectory
 from .trials import (
     Trial,
     bundled_trials,

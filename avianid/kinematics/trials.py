@@ -1,6 +1,6 @@
 """Bundled trials and user kinematics files -> the motion a job runs on.
 
-A trial is a kinematics file (``avianid.kinematics.files`` format) plus what the jobs need from its
+A trial is a kinematics file (``avianid.kinematics.csv_file`` format) plus what the jobs need from its
 metadata: the toe-off time T and, optionally, wing-kinematics parameters stored as
 ``x_wing_<field>`` keys (the fields of :class:`avianid.kinematics.wing.WingKinematicsParams`), which
 become the sinusoidal wing model stacked onto the leg motion.  Wing columns in the file
@@ -21,7 +21,7 @@ import numpy as np
 from .._paths import KINEMATICS_DIR
 from ..conventions import ALL_WING_JOINTS, LEG_JOINTS
 from ..errors import InputError, UnknownNameError
-from .files import KinematicsFile, read_kinematics
+from .csv_file import KinematicsFile, read_kinematics
 from .trajectory import JointMotion
 
 DEFAULT_TRIALS = {"perch": "diamond_dove_perch", "ground": "guinea_fowl_ground"}

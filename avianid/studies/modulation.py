@@ -46,7 +46,7 @@ are their exact derivatives; every other joint is returned unchanged):
   phases of the modified motion are the same; the pose at t_start and from t_b on, and the
   final angle, are unchanged.
 
-Joint limits (default :data:`avianid.kinematics.trajectory.DEFAULT_LIMITS`, tmt in [0, pi]) are
+Joint limits (default :data:`avianid.kinematics.angles.DEFAULT_LIMITS`, tmt in [0, pi]) are
 checked on the modified angle; a factor that leaves them is an :class:`InputError` that
 names the largest factor that stays within them.
 
@@ -91,7 +91,8 @@ from scipy.optimize import brentq
 
 from ..conventions import G
 from ..errors import InputError, SimulationError, UnknownNameError
-from ..kinematics.trajectory import DEFAULT_LIMITS, LIMIT_TOLERANCE_RAD, JointMotion
+from ..kinematics.angles import DEFAULT_LIMITS, LIMIT_TOLERANCE_RAD
+from ..kinematics.trajectory import JointMotion
 
 __all__ = [
     "DEFAULT_BLEND_FRACTION",

@@ -90,8 +90,9 @@ if str(HERE.parent.parent) not in sys.path:  # run from a source checkout withou
 
 from avianid.conventions import LEG_JOINTS, G  # noqa: E402
 from avianid.errors import InputError  # noqa: E402
-from avianid.kinematics.files import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
-from avianid.kinematics.trajectory import ABSOLUTE_SEGMENTS, JointMotion  # noqa: E402
+from avianid.kinematics.angles import ABSOLUTE_SEGMENTS  # noqa: E402
+from avianid.kinematics.csv_file import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
+from avianid.kinematics.trajectory import JointMotion  # noqa: E402
 from avianid.model.bird import BirdModel, load_bird  # noqa: E402
 from avianid.jobs.perch import VALID_T_OVER_T, PerchResult, run_perch  # noqa: E402
 from avianid.kinematics.wing import WingKinematicsParams, wing_motion  # noqa: E402

@@ -98,8 +98,9 @@ if str(HERE.parent.parent) not in sys.path:  # run from a source checkout withou
 
 from avianid.conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, LEG_JOINTS, G  # noqa: E402
 from avianid.errors import AvianidError, InputError  # noqa: E402
-from avianid.kinematics.files import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
-from avianid.kinematics.trajectory import JointMotion, relative_to_anatomical  # noqa: E402
+from avianid.kinematics.angles import relative_to_anatomical  # noqa: E402
+from avianid.kinematics.csv_file import KinematicsFile, KinematicsMetadata, read_kinematics, write_kinematics  # noqa: E402
+from avianid.kinematics.trajectory import JointMotion  # noqa: E402
 from avianid.model.bird import BirdModel, load_bird  # noqa: E402
 from avianid.simulate.engine import SimulationResult, SimulationSettings, simulate  # noqa: E402
 

@@ -1,0 +1,60 @@
+"""Checks shared by the kinematics containers: frozen finite arrays, names, time, units.
+
+Each raises :class:`avianid.errors.InputError` naming the field and, where it applies, the
+1-based row, so every container rejects bad input the same way where it enters.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..errors import InputError
+
+_UNITS = ("rad", "m")
+
+
+def _frozen_array(x, name: str, ndim: int) -> np.ndarray:
+    arr = np.array(x, dtype=float)  # a copy: the caller's array stays theirs
+    if arr.ndim != ndim:
+        raise InputError(f"must be {ndim}-D, got shape {arr.shape}", field=name)
+    if not np.all(np.isfinite(arr)):
+        idx = np.argwhere(~np.isfinite(arr))[0]
+        raise InputError(f"contains a non-finite value at index {tuple(int(i) for i in idx)}",
+                         field=name, row=int(idx[0]) + 1)
+    arr.setflags(write=False)
+    return arr
+
+
+def _check_names(names: Sequence[str], what: str = "joint_names") -> tuple[str, ...]:
+    names = tuple(names)
+    if not all(isinstance(n, str) and n for n in names):
+        raise InputError("names must be non-empty strings", field=what, value=names)
+    seen = set()
+    for n in names:
+        if n in seen:
+            raise InputError(f"duplicate name '{n}'", field=what, value=names)
+        seen.add(n)
+    return names
+
+
+def _check_time(t: np.ndarray, source: str | None = None, field_name: str = "t") -> None:
+    """Strictly increasing time; the error names the first offending (1-based) row."""
+    if t.size >= 2:
+        dt = np.diff(t)
+        bad = np.flatnonzero(dt <= 0)
+        if bad.size:
+            i = int(bad[0]) + 1
+            kind = "duplicate" if dt[bad[0]] == 0 else "decreasing"
+            raise InputError(
+                f"time must increase strictly; {kind} time {t[i]!r} s after {t[i - 1]!r} s",
+                source=source, field=field_name, row=i + 1, value=float(t[i]))
+
+
+def _check_units(units, n):
+    units = ("rad",) * n if units is None else tuple(units)
+    if len(units) != n or any(u not in _UNITS for u in units):
+        raise InputError(f"units must be one of {_UNITS} per joint", field="units",
+                         value=units)
+    return units

@@ -1,0 +1,264 @@
+"""Digitised landmark files: :func:`read_landmarks` for DeepLabCut, DLTdv and plain CSV.
+
+Per-frame 2D points from a DeepLabCut CSV (rows ``scorer``, ``bodyparts``, ``coords``; image
+y axis pointing down), a DLTdv ``xypts`` CSV (columns ``pt1_cam1_X``, ...; y up) or a plain
+CSV (``time_s`` or ``frame``, then ``<name>_x``, ``<name>_y`` columns, optional
+``# key: value`` metadata ``fps``, ``unit``, ``y_axis``, ``facing``).  See
+:func:`read_landmarks` for landmark names and aliases.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ._tables import (
+    TIME_ALIASES,
+    _alias_map,
+    _norm,
+    _parse_float,
+    _parse_table,
+    _read_lines,
+    _read_metadata,
+)
+from .landmarks import LANDMARK_NAMES, Landmarks
+
+__all__ = [
+    "LANDMARK_ALIASES",
+    "read_landmarks",
+]
+
+
+LANDMARK_ALIASES: dict[str, tuple[str, ...]] = {
+    "toe_rear": ("toe_rear", "rear_toe", "hallux", "toe_a"),
+    "toe_front": ("toe_front", "front_toe", "toe_c", "digit_iii", "toe_tip"),
+    "tmt": ("tmt", "tmtp", "mtp"),
+    "ankle": ("ankle", "intertarsal"),
+    "knee": ("knee",),
+    "hip": ("hip",),
+    "back_rear": ("back_rear", "rear_back", "back1", "rump"),
+    "back_front": ("back_front", "front_back", "back2", "withers"),
+}
+
+
+def read_landmarks(path: str | Path, *, fps: float | None = None,
+                   names: Mapping[str, str] | None = None, y_axis: str | None = None,
+                   facing: str | None = None, unit: str | None = None,
+                   ignore: Sequence[str] = (), camera: int = 1,
+                   min_likelihood: float | None = None) -> Landmarks:
+    """Per-frame 2D landmarks from a DeepLabCut, DLTdv or plain CSV file.
+
+    Landmark names are ``kinematics.LANDMARK_NAMES`` (case-insensitive, with aliases):
+
+    ===============  ==========================================================
+    ``toe_rear``     rear toe tip A (hallux): also ``rear_toe``, ``hallux``, ``toe_a``
+    ``toe_front``    front toe tip C (digit III): ``front_toe``, ``toe_c``, ``digit_iii``,
+                     ``toe_tip``
+    ``tmt``          TMT joint: ``tmtp``, ``mtp``
+    ``ankle``        intertarsal joint: ``intertarsal``
+    ``knee``, ``hip``
+    ``back_rear``    rear back-line marker: ``rear_back``, ``back1``, ``rump``
+    ``back_front``   front back-line marker: ``front_back``, ``back2``, ``withers``
+    ===============  ==========================================================
+
+    Formats (detected from the header):
+
+    * DeepLabCut: rows ``scorer``, ``bodyparts``, ``coords`` (x, y, likelihood), then one
+      row per frame starting with the frame index.  ``fps`` is required.  Image y points
+      down.  Multi-animal files (an ``individuals`` row) are rejected.
+    * DLTdv ``xypts``: columns ``pt<k>_cam<c>_X``, ``pt<k>_cam<c>_Y``, one row per frame;
+      ``names`` maps ``"pt1"`` -> landmark name and is required; ``camera`` picks the
+      camera; ``fps`` is required.  DLTdv's origin is the lower-left corner (y up).
+    * Plain CSV: optional ``# key: value`` lines (``fps``, ``unit``, ``y_axis``, ``facing``,
+      ``source``, ``notes``), a header ``time_s`` (or ``frame``, needing fps), then
+      ``<landmark>_x``, ``<landmark>_y`` pairs.  y up unless ``y_axis: down``.
+
+    ``y_axis`` ("up"/"down") and ``facing`` ("right"/"left": the way the bird faces in the
+    image) override the defaults; the result has x forward and y up.  ``names`` may also
+    rename DeepLabCut body parts or plain columns.  Columns for other body parts are an error
+    unless listed in ``ignore``.  Any NaN (an undigitised point) is an error naming the frame:
+    trim or fill the data first.  DeepLabCut likelihoods are checked against
+    ``min_likelihood`` if given, otherwise not used.
+    """
+    source, lines = _read_lines(path)
+    if not any(ln.strip() for ln in lines):
+        raise InputError("is empty", source=source)
+    raw, start = _read_metadata(lines, source)
+    meta = {k: v for k, (v, _) in raw.items()}
+    allowed = {"fps", "unit", "y_axis", "facing", "source", "notes"}
+    for key, (_, line) in raw.items():
+        if key not in allowed:
+            raise InputError(f"unknown metadata key (line {line}); valid: "
+                             f"{', '.join(sorted(allowed))}", source=source, field=key)
+    if fps is None and "fps" in meta:
+        fps = _parse_float(meta["fps"], source, "fps", None, raw["fps"][1])
+    if fps is not None and not (math.isfinite(fps) and fps > 0):
+        raise InputError("must be a positive frame rate [Hz]", source=source, field="fps",
+                         value=fps)
+    rename = {_norm(k): v for k, v in (names or {}).items()}
+    ignored = {_norm(n) for n in ignore}
+    layout = _landmark_layout(lines, start, source, bool(names), camera)
+    labels, data, point_cols, frame_col, time_kind, fmt_y, likelihood = layout
+    y_axis = (y_axis or meta.get("y_axis") or fmt_y).strip().lower()
+    facing = (facing or meta.get("facing") or "right").strip().lower()
+    if y_axis not in ("up", "down"):
+        raise InputError("must be 'up' or 'down'", source=source, field="y_axis", value=y_axis)
+    if facing not in ("right", "left"):
+        raise InputError("must be 'right' or 'left'", source=source, field="facing",
+                         value=facing)
+
+    # map point names -> landmark names
+    alias = _alias_map(LANDMARK_ALIASES)
+    chosen: dict[str, tuple[int, int, str]] = {}
+    for point, (cx, cy) in point_cols.items():
+        key = _norm(point)
+        target = rename.get(key, point)
+        if key in ignored or _norm(target) in ignored:
+            continue
+        canon = alias.get(_norm(target))
+        if canon is None:
+            raise InputError(f"unknown landmark; valid: {', '.join(LANDMARK_NAMES)} (or "
+                             "aliases, see read_landmarks), or list it in ignore=",
+                             source=source, field=labels[cx])
+        if canon in chosen:
+            raise InputError(f"columns for '{chosen[canon][2]}' and '{point}' both give "
+                             f"landmark '{canon}'", source=source, field=labels[cx])
+        chosen[canon] = (cx, cy, point)
+    if not chosen:
+        raise InputError("no landmark columns", source=source)
+
+    if time_kind == "time":
+        t = data[:, frame_col]
+    else:
+        if fps is None:
+            raise InputError("frames need a frame rate: pass fps= or add '# fps: ...'",
+                             source=source, field="fps")
+        frames = data[:, frame_col] if frame_col is not None else np.arange(data.shape[0])
+        t = frames / fps
+    tlabel = labels[frame_col] if frame_col is not None else "frame"
+    dt = np.diff(t)
+    if np.any(dt <= 0):
+        i = int(np.flatnonzero(dt <= 0)[0]) + 1
+        raise InputError("frames/time must increase strictly (duplicate or out of order)",
+                         source=source, field=tlabel, row=i + 1, value=float(t[i]))
+    order = [n for n in LANDMARK_NAMES if n in chosen]
+    xy = np.empty((data.shape[0], len(order), 2))
+    sx = -1.0 if facing == "left" else 1.0
+    sy = -1.0 if y_axis == "down" else 1.0
+    for k, name in enumerate(order):
+        cx, cy, _ = chosen[name]
+        xy[:, k, 0] = sx * data[:, cx]
+        xy[:, k, 1] = sy * data[:, cy]
+    if min_likelihood is not None:
+        if likelihood is None:
+            raise InputError("this file has no likelihood columns", source=source,
+                             field="min_likelihood")
+        for name in order:
+            col = likelihood.get(chosen[name][2])
+            if col is not None:
+                low = np.flatnonzero(data[:, col] < min_likelihood)
+                if low.size:
+                    raise InputError(f"likelihood {data[low[0], col]:.3g} < {min_likelihood} "
+                                     f"in {low.size} frame(s)", source=source,
+                                     field=labels[col], row=int(low[0]) + 1,
+                                     value=float(data[low[0], col]))
+    return Landmarks(t, tuple(order), xy, unit=unit or meta.get("unit", "px"), source=source)
+
+
+def _landmark_layout(lines, start, source, have_names: bool, camera: int):
+    """Detect the landmark file format: (labels, data, {point: (x col, y col)}, time column
+    or None, "time"|"frame", default y axis, {point: likelihood col} or None)."""
+    first = next(csv.reader([lines[start]])) if start < len(lines) else []
+    if first and _norm(first[0]) == "scorer":  # DeepLabCut
+        frame_col, point_cols, likelihood, labels = _dlc_columns(lines, start, source)
+        _, data = _parse_table(lines, start + 3, source, labels=labels)
+        return labels, data, point_cols, frame_col, "frame", "down", likelihood
+    labels, data = _parse_table(lines, start, source)
+    if re.fullmatch(r"pt\d+_cam\d+_[xy]", _norm(labels[0])):  # DLTdv xypts
+        if not have_names:
+            raise InputError("a DLTdv file numbers its points; pass names={'pt1': 'hip', "
+                             "...}", source=source, field=labels[0])
+        return labels, data, _dltdv_columns(labels, camera, source), None, "frame", "up", None
+    tname = _norm(labels[0])
+    if tname in TIME_ALIASES:
+        kind = "time"
+    elif tname == "frame":
+        kind = "frame"
+    else:
+        raise InputError("the first column must be time_s (seconds) or frame", source=source,
+                         field=labels[0])
+    return labels, data, _plain_columns(labels, source), 0, kind, "up", None
+
+
+def _plain_columns(labels: Sequence[str], source: str) -> dict[str, tuple[int, int]]:
+    cols: dict[str, dict[str, int]] = {}
+    for i, lab in enumerate(labels[1:], start=1):
+        m = re.fullmatch(r"(.+)_([xy])", _norm(lab))
+        if not m:
+            raise InputError("landmark columns must be named <landmark>_x and <landmark>_y",
+                             source=source, field=lab)
+        cols.setdefault(m.group(1), {})[m.group(2)] = i
+    return _pair(cols, labels, source)
+
+
+def _pair(cols: dict[str, dict[str, int]], labels, source) -> dict[str, tuple[int, int]]:
+    out = {}
+    for point, xy in cols.items():
+        for axis in ("x", "y"):
+            if axis not in xy:
+                other = next(iter(xy.values()))
+                raise InputError(f"landmark '{point}' has no {axis} column", source=source,
+                                 field=labels[other])
+        out[point] = (xy["x"], xy["y"])
+    return out
+
+
+def _dltdv_columns(labels: Sequence[str], camera: int, source: str):
+    cols: dict[str, dict[str, int]] = {}
+    cameras = set()
+    for i, lab in enumerate(labels):
+        m = re.fullmatch(r"(pt\d+)_cam(\d+)_([xy])", _norm(lab))
+        if not m:
+            raise InputError("DLTdv columns must be named pt<k>_cam<c>_X / _Y", source=source,
+                             field=lab)
+        cameras.add(int(m.group(2)))
+        if int(m.group(2)) == camera:
+            cols.setdefault(m.group(1), {})[m.group(3)] = i
+    if not cols:
+        raise InputError(f"no columns for camera {camera}; cameras: {sorted(cameras)}",
+                         source=source, field="camera")
+    return _pair(cols, labels, source)
+
+
+def _dlc_columns(lines, start, source):
+    rows = list(csv.reader(lines[start:start + 3]))
+    if len(rows) < 3 or _norm(rows[1][0]) != "bodyparts" or _norm(rows[2][0]) != "coords":
+        if len(rows) >= 2 and _norm(rows[1][0]) == "individuals":
+            raise InputError("multi-animal DeepLabCut files are not supported; export one "
+                             "individual", source=source, field="individuals")
+        raise InputError("a DeepLabCut file needs rows scorer, bodyparts, coords",
+                         source=source)
+    parts, coords = rows[1], rows[2]
+    if len(parts) != len(coords):
+        raise InputError("bodyparts and coords rows differ in length", source=source,
+                         field="coords")
+    cols: dict[str, dict[str, int]] = {}
+    likelihood: dict[str, int] = {}
+    for i in range(1, len(parts)):
+        part, coord = parts[i].strip(), _norm(coords[i])
+        if coord in ("x", "y"):
+            cols.setdefault(part, {})[coord] = i
+        elif coord == "likelihood":
+            likelihood[part] = i
+        else:
+            raise InputError(f"unknown coordinate '{coords[i]}' (expected x, y, likelihood)",
+                             source=source, field=f"{part}/{coords[i]}")
+    labels = ["frame"] + [f"{p.strip()}_{c.strip()}" for p, c in zip(parts[1:], coords[1:],
+                                                                    strict=True)]
+    return 0, _pair(cols, labels, source), likelihood, labels

@@ -1,0 +1,193 @@
+"""Interpolation and smoothing: the piecewise polynomials behind :class:`JointMotion`.
+
+An interpolating cubic spline through sparse knots (the paper's method) and a quintic
+smoothing spline for dense noisy samples (Woltring's GCVSPL with m = 3: it minimises
+the squared residuals plus lam times the integral of the squared third
+derivative), both held as :class:`_PolyBlock`
+(q, v and a from one Horner loop), and closed-form functions as :class:`_FunctionBlock`.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+
+import numpy as np
+import scipy.interpolate as si
+import scipy.linalg as sl
+import scipy.sparse as sp
+
+from ..errors import InputError
+from ._validate import _check_names, _check_time
+
+__all__ = [
+    "MIN_SMOOTHING_SAMPLES",
+    "MIN_SPLINE_KNOTS",
+    "TIME_TOLERANCE_S",
+]
+
+
+MIN_SPLINE_KNOTS = 4
+"""A cubic needs four points to be determined; fewer knots give no acceleration information."""
+
+MIN_SMOOTHING_SAMPLES = 8
+
+TIME_TOLERANCE_S = 1e-9
+"""Times this close outside [t_start, t_end] count as inside (grid rounding)."""
+
+
+class _PolyBlock:
+    """Piecewise polynomial of degree k for several joints, evaluated with q, v, a at once.
+
+    ``x``: (m + 1,) breakpoints; ``c``: (m, k + 1, n_joints) coefficients of
+    (t - x[i])**(k - j) on interval i (highest power first, as scipy's PPoly).
+    """
+
+    def __init__(self, x: np.ndarray, c: np.ndarray):
+        m, kp1, nj = c.shape
+        k = kp1 - 1
+        # q, v and a coefficients in one array so a single gather and one Horner loop give
+        # all three (Python-call overhead dominates on these small arrays).
+        g = np.zeros((m, 3, kp1, nj))
+        g[:, 0] = c
+        powers = np.arange(k, 0, -1, dtype=float)  # k, k-1, ..., 1
+        g[:, 1, 1:] = c[:, :-1] * powers[:, None]
+        if k >= 2:
+            g[:, 2, 2:] = c[:, :-2] * (powers[:-1] * (powers[:-1] - 1))[:, None]
+        self.x = np.ascontiguousarray(x, dtype=float)
+        self._x_list = self.x.tolist()  # bisect on a list beats numpy for one time
+        self.g = g
+        self.k = k
+        self.n_joints = nj
+        self.t_start = float(x[0])
+        self.t_end = float(x[-1])
+
+    def _evaluate_one(self, t: float):
+        tc = min(max(t, self.t_start), self.t_end)
+        i = min(max(bisect.bisect_right(self._x_list, tc) - 1, 0), len(self._x_list) - 2)
+        dt = tc - self._x_list[i]
+        gi = self.g[i]
+        r = gi[:, 0].copy()  # r is written to below; never alias the coefficients
+        for j in range(1, self.k + 1):
+            r = r * dt + gi[:, j]
+        if t < self.t_start - TIME_TOLERANCE_S or t > self.t_end + TIME_TOLERANCE_S:
+            r[1:] = 0.0
+        return r[0:1], r[1:2], r[2:3]
+
+    def evaluate(self, t: np.ndarray):
+        if t.size == 1:
+            return self._evaluate_one(float(t[0]))
+        tc = np.clip(t, self.t_start, self.t_end)
+        idx = np.searchsorted(self.x, tc, side="right") - 1
+        np.clip(idx, 0, self.x.size - 2, out=idx)
+        dt = (tc - self.x[idx])[:, None, None]
+        gi = self.g[idx]
+        r = gi[:, :, 0]
+        for j in range(1, self.k + 1):
+            r = r * dt + gi[:, :, j]
+        q, v, a = r[:, 0], r[:, 1], r[:, 2]
+        outside = (t < self.t_start - TIME_TOLERANCE_S) | (t > self.t_end + TIME_TOLERANCE_S)
+        if outside.any():  # holding an end pose: the pose stays, the motion stops
+            v[outside] = 0.0
+            a[outside] = 0.0
+        return q, v, a
+
+
+class _FunctionBlock:
+    """Analytic q(t), v(t), a(t) for several joints on [t_start, t_end]."""
+
+    def __init__(self, func, n_joints: int, t_start: float, t_end: float):
+        self.func = func
+        self.n_joints = n_joints
+        self.t_start = t_start
+        self.t_end = t_end
+
+    def evaluate(self, t: np.ndarray):
+        lo, hi = self.t_start - TIME_TOLERANCE_S, self.t_end + TIME_TOLERANCE_S
+        outside = (t < lo) | (t > hi)
+        held = outside.any()
+        tc = np.clip(t, self.t_start, self.t_end) if held or t.min() < self.t_start \
+            or t.max() > self.t_end else t
+        shape = (t.size, self.n_joints)
+        q, v, a = (np.asarray(x, dtype=float).reshape(shape) for x in self.func(tc))
+        if held:
+            v, a = v.copy(), a.copy()  # func's arrays are its own
+            v[outside] = 0.0
+            a[outside] = 0.0
+        return q, v, a
+
+
+def _check_knots(t, q, joint_names, source, min_n, what):
+    """Validate (t, q, names) where the data enter; errors name column and row."""
+    names = _check_names(joint_names)
+    t = np.asarray(t, dtype=float)
+    q = np.asarray(q, dtype=float)
+    if t.ndim != 1:
+        raise InputError(f"time must be 1-D, got shape {t.shape}", source=source, field="t")
+    if q.ndim == 1 and len(names) == 1:
+        q = q[:, None]
+    if q.ndim != 2 or q.shape != (t.size, len(names)):
+        raise InputError(f"q has shape {q.shape}, expected (len(t), len(joint_names)) = "
+                         f"{(t.size, len(names))}", source=source, field="q")
+    if t.size < min_n:
+        raise InputError(f"{what} needs at least {min_n} samples, got {t.size}",
+                         source=source, field="t")
+    for arr, label in ((t[:, None], ("t",)), (q, names)):
+        bad = np.argwhere(~np.isfinite(arr))
+        if bad.size:
+            i, j = (int(b) for b in bad[0])
+            raise InputError("value is not finite (NaN/inf); nothing is dropped, so fix or "
+                             "remove the row", source=source, field=label[j], row=i + 1,
+                             value=float(arr[i, j]))
+    _check_time(t, source)
+    return t, q, names
+
+
+def _bspline_derivative_matrix(knots: np.ndarray, k: int) -> sp.csr_matrix:
+    """Maps coefficients of a degree-k spline on ``knots`` to those of its derivative (degree
+    k - 1 on ``knots[1:-1]``): c'_i = k (c_{i+1} - c_i) / (t_{i+k+1} - t_{i+1})."""
+    nb = knots.size - k - 1
+    i = np.arange(nb - 1)
+    scale = k / (knots[i + k + 1] - knots[i + 1])
+    return sp.diags([-scale, scale], [0, 1], shape=(nb - 1, nb), format="csr")
+
+
+def _smoothing_quintic(tau: np.ndarray, y: np.ndarray, lam: float) -> si.BSpline:
+    """Quintic spline minimising sum (y - f)^2 + lam * integral (f''')^2 dtau.
+
+    ``tau``: (n,) strictly increasing abscissae, ``y``: (n, nj).  Knots at every sample
+    (the minimiser over all functions is such a spline); banded Cholesky solve.
+    """
+    k = 5
+    knots = np.concatenate([np.full(k + 1, tau[0]), tau[1:-1], np.full(k + 1, tau[-1])])
+    b = si.BSpline.design_matrix(tau, knots, k).tocsr()
+    d3 = (_bspline_derivative_matrix(knots[2:-2], k - 2)
+          @ _bspline_derivative_matrix(knots[1:-1], k - 1)
+          @ _bspline_derivative_matrix(knots, k))
+    # Gram matrix of the quadratic B-splines that carry f''': 3-point Gauss-Legendre is exact
+    # for their degree-4 products.
+    nodes, weights = np.polynomial.legendre.leggauss(3)
+    h = np.diff(tau)
+    xq = (0.5 * (tau[:-1] + tau[1:])[:, None] + 0.5 * h[:, None] * nodes).ravel()
+    wq = (0.5 * h[:, None] * weights).ravel()
+    bq = si.BSpline.design_matrix(xq, knots[3:-3], k - 3).tocsr()
+    gram = (bq.T @ sp.diags(wq) @ bq)
+    a = (b.T @ b + lam * (d3.T @ gram @ d3)).tocsr()
+    bandwidth = k
+    ab = np.zeros((bandwidth + 1, a.shape[0]))
+    for d in range(bandwidth + 1):
+        ab[bandwidth - d, d:] = a.diagonal(d)
+    coef = sl.solveh_banded(ab, b.T @ y)
+    return si.BSpline(knots, coef, k)
+
+
+def _bspline_to_block(spline: si.BSpline, x: np.ndarray, t0: float, scale: float) -> _PolyBlock:
+    """Exact piecewise-polynomial form of ``spline`` (defined on tau = (t - t0) / scale) in
+    powers of t - x_i; x: (m + 1,) breakpoints in t."""
+    k = spline.k
+    tau_left = (x[:-1] - t0) / scale
+    c = np.empty((x.size - 1, k + 1, spline.c.shape[1]))
+    for p in range(k + 1):
+        # BSpline evaluates right-continuously at knots, i.e. on the interval to the right.
+        c[:, k - p] = spline(tau_left, nu=p) / (math.factorial(p) * scale**p)
+    return _PolyBlock(x, c)
