@@ -29,6 +29,7 @@ from avianid.model import load_bird
 from avianid.simulate import SimulationSettings, simulate
 from avianid.stability import stability_map
 from avianid.viz import plots
+from avianid.viz.frame_strip import _take_windows
 
 LEG = ("tmt", "ankle", "knee", "hip")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -373,14 +374,14 @@ def test_frame_strip_rejects_bad_inputs(perch_pair):
     idx = np.array([0, 10])
     q = np.zeros((2, bird.model.nq))
     q[:, 3:] = res.trajectory.q[idx]
-    w = plots._take_windows(res.windows, idx)
+    w = _take_windows(res.windows, idx)
     args = (bird, r.t[idx], q, r.com_position_world[idx], r.force_world[idx], np.zeros(2), w)
     plots.plot_frame_strip(*args)  # fine
     for i, bad in ((2, q[:, :3]), (3, r.com_position_world), (5, np.zeros(3))):
         with pytest.raises(InputError):
             plots.plot_frame_strip(*args[:i], bad, *args[i + 1:])
     with pytest.raises(InputError):
-        plots.plot_frame_strip(*args[:6], plots._take_windows(res.windows, np.array([0])))
+        plots.plot_frame_strip(*args[:6], _take_windows(res.windows, np.array([0])))
     with pytest.raises(UnknownNameError):
         plots.plot_frame_strip(*args, support="branch")
     with pytest.raises(InputError):

@@ -1,4 +1,4 @@
-"""Figure of the joint-compliance experiment (GitHub issue 8; :mod:`avianid.studies.joint_compliance`).
+"""Figure of the joint-compliance experiment (:mod:`avianid.studies.joint_compliance`).
 
 :func:`plot_joint_compliance` draws, against the series-elastic joint stiffness (log
 axis, in units of m g L_max): stutter yes/no, the peak vertical ground force (and the
@@ -15,14 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-try:
-    from matplotlib.figure import Figure
-except ImportError as err:  # pragma: no cover - matplotlib is a declared dependency
-    raise ImportError(
-        "avianid.viz.compliance needs matplotlib; install it with `pip install matplotlib`"
-    ) from err
-
 from ..errors import InputError
+from ._mpl import Figure, save_figure
 
 
 def _column(entries, key):
@@ -109,7 +103,5 @@ def plot_joint_compliance(doc: dict, path: str | Path | None = None) -> Figure:
     ax.set_title("articulated foot (kinematic leg)")
     ax.legend(fontsize=8)
     if path is not None:
-        from .plots import save_figure
-
         save_figure(fig, path)
     return fig
