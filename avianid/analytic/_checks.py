@@ -31,3 +31,16 @@ def _time_grid(t_start: float, t_end: float, n_samples: int) -> np.ndarray:
     if n_samples < 2:
         raise InputError("must be at least 2", field="n_samples", value=n_samples)
     return np.linspace(t_start, t_end, n_samples)
+
+
+def _check_series_shapes(result, series: tuple[str, ...], *, width: int | None = None) -> int:
+    """Check that ``result.t`` is (n,) and every attribute in ``series`` is (n,) (or
+    (n, width)); returns n.  The error names the attribute with the wrong shape."""
+    n = result.t.shape
+    if len(n) != 1:
+        raise InputError("must have shape (n,)", field="t")
+    want = n if width is None else (n[0], width)
+    for name in series:
+        if getattr(result, name).shape != want:
+            raise InputError(f"shape {getattr(result, name).shape} != {want}", field=name)
+    return n[0]

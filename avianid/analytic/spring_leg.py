@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 
 from ..conventions import G
 from ..errors import InputError, SimulationError
-from ._checks import TimeFunction, _finite, _positive, _time_grid
+from ._checks import TimeFunction, _check_series_shapes, _finite, _positive, _time_grid
 
 __all__ = [
     "SpringJumpResult",
@@ -45,12 +45,8 @@ class SpringJumpResult:
     touchdown_times: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        n = self.t.shape
-        if len(n) != 1:
-            raise InputError("must have shape (n,)", field="t")
-        for name in ("y", "ydot", "ydd", "rest_length", "compression", "reaction_n", "in_contact"):
-            if getattr(self, name).shape != n:
-                raise InputError(f"shape {getattr(self, name).shape} != {n}", field=name)
+        _check_series_shapes(self, ("y", "ydot", "ydd", "rest_length", "compression",
+                                    "reaction_n", "in_contact"))
         if len(self.toe_off_times) != len(self.toe_off_velocities):
             raise InputError("one velocity per toe-off", field="toe_off_velocities")
 

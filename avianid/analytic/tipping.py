@@ -20,7 +20,7 @@ from ..stability import (
     net_ground_reaction,
     stability_windows,
 )
-from ._checks import _XTOL, _finite, _positive
+from ._checks import _XTOL, _check_series_shapes, _finite, _positive
 
 __all__ = [
     "PlanarJumper",
@@ -119,15 +119,9 @@ class PlanarJumpResult:
     tipping_direction: str | None
 
     def __post_init__(self) -> None:
-        n = self.t.shape
-        if len(n) != 1:
-            raise InputError("must have shape (n,)", field="t")
-        for name in ("com_position", "com_velocity", "com_acceleration", "reaction_n"):
-            if getattr(self, name).shape != (n[0], 2):
-                raise InputError(f"shape {getattr(self, name).shape} != ({n[0]}, 2)", field=name)
-        for name in ("pitch_rad", "torque_nm", "cop_x"):
-            if getattr(self, name).shape != n:
-                raise InputError(f"shape {getattr(self, name).shape} != {n}", field=name)
+        _check_series_shapes(self, ("com_position", "com_velocity", "com_acceleration",
+                                    "reaction_n"), width=2)
+        n = (_check_series_shapes(self, ("pitch_rad", "torque_nm", "cop_x")),)
         if self.windows.margin_rad.shape != n:
             raise InputError("windows must cover the same samples", field="windows")
 

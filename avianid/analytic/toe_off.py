@@ -15,7 +15,7 @@ from scipy.optimize import brentq
 
 from ..conventions import G
 from ..errors import InputError, SimulationError
-from ._checks import _XTOL, _positive, _time_grid
+from ._checks import _XTOL, _check_series_shapes, _positive, _time_grid
 from .profiles import LegProfile
 
 __all__ = [
@@ -52,12 +52,8 @@ class Jump1DResult:
     mass_kg: float = field(default=1.0)
 
     def __post_init__(self) -> None:
-        n = self.t.shape
-        if len(n) != 1:
-            raise InputError("must have shape (n,)", field="t")
-        for name in ("y", "ydot", "ydd", "leg_length", "foot_height", "reaction_n", "in_contact"):
-            if getattr(self, name).shape != n:
-                raise InputError(f"shape {getattr(self, name).shape} != {n}", field=name)
+        _check_series_shapes(self, ("y", "ydot", "ydd", "leg_length", "foot_height",
+                                    "reaction_n", "in_contact"))
         if len(self.toe_off_times) != len(self.toe_off_velocities):
             raise InputError("one velocity per toe-off", field="toe_off_velocities")
         if len(self.touchdown_times) != len(self.touchdown_impulses_ns):

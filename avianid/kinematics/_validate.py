@@ -58,3 +58,14 @@ def _check_units(units, n):
         raise InputError(f"units must be one of {_UNITS} per joint", field="units",
                          value=units)
     return units
+
+
+def _check_finite(columns, message: str, source: str | None) -> None:
+    """Raise :class:`InputError` with ``message`` at the first NaN or inf of ``columns``, a
+    sequence of (array (n, k), labels (k,)); the error names the label and 1-based row."""
+    for arr, labels in columns:
+        bad = np.argwhere(~np.isfinite(arr))
+        if bad.size:
+            i, j = (int(b) for b in bad[0])
+            raise InputError(message, source=source, field=labels[j], row=i + 1,
+                             value=float(arr[i, j]))

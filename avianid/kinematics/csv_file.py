@@ -123,6 +123,7 @@ from ._tables import (
     _read_lines,
     _read_metadata,
 )
+from ._validate import _check_finite
 from .angles import ABSOLUTE_SEGMENTS, absolute_to_relative, anatomical_to_relative, find_limit_violation
 from .splines import MIN_SPLINE_KNOTS
 from .trajectory import JointMotion
@@ -270,13 +271,8 @@ class KinematicsFile:
             raise InputError(f"missing column(s) {missing} (the {self.metadata.convention} "
                              f"convention needs {list(required)}); columns present: "
                              f"{list(labels)}", source=src, field=missing[0])
-        for arr, names in ((t[:, None], ("time_s",)), (values, labels)):
-            bad = np.argwhere(~np.isfinite(arr))
-            if bad.size:
-                i, j = (int(b) for b in bad[0])
-                raise InputError("value is NaN or inf; nothing is dropped or filled, so fix "
-                                 "or remove the row", source=src, field=names[j], row=i + 1,
-                                 value=float(arr[i, j]))
+        _check_finite(((t[:, None], ("time_s",)), (values, labels)), "value is NaN or inf; "
+                      "nothing is dropped or filled, so fix or remove the row", src)
         dt = np.diff(t)
         if np.any(dt <= 0):
             i = int(np.flatnonzero(dt <= 0)[0]) + 1

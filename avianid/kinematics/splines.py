@@ -18,7 +18,7 @@ import scipy.linalg as sl
 import scipy.sparse as sp
 
 from ..errors import InputError
-from ._validate import _check_names, _check_time
+from ._validate import _check_finite, _check_names, _check_time
 
 __all__ = [
     "MIN_SMOOTHING_SAMPLES",
@@ -132,13 +132,8 @@ def _check_knots(t, q, joint_names, source, min_n, what):
     if t.size < min_n:
         raise InputError(f"{what} needs at least {min_n} samples, got {t.size}",
                          source=source, field="t")
-    for arr, label in ((t[:, None], ("t",)), (q, names)):
-        bad = np.argwhere(~np.isfinite(arr))
-        if bad.size:
-            i, j = (int(b) for b in bad[0])
-            raise InputError("value is not finite (NaN/inf); nothing is dropped, so fix or "
-                             "remove the row", source=source, field=label[j], row=i + 1,
-                             value=float(arr[i, j]))
+    _check_finite(((t[:, None], ("t",)), (q, names)), "value is not finite (NaN/inf); "
+                  "nothing is dropped, so fix or remove the row", source)
     _check_time(t, source)
     return t, q, names
 

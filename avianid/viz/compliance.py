@@ -81,22 +81,12 @@ def plot_joint_compliance(doc: dict, path: str | Path | None = None) -> Figure:
     foot = [e for e in doc["articulated_foot"] if "error" not in e]
     kf = _column(foot, "foot_stiffness_n_m_per_rad")
     ax.plot(kf, _column(foot, "stutter"), "o-", color="C3", gid="stutter:foot", label="stutter (0/1)")
-    ax.plot(
-        kf,
-        _column(foot, "peak_vertical_force_over_weight") / max(rigid["peak_vertical_force_over_weight"], 1e-12),
-        "s-",
-        color="C0",
-        gid="peak:foot",
-        label="peak F_y / rigid peak",
-    )
-    ax.plot(
-        kf,
-        _column(foot, "cop_travel_over_foot") / max(rigid["cop_travel_over_foot"], 1e-12),
-        "d-",
-        color="C5",
-        gid="cop_travel:foot",
-        label="CoP travel / rigid",
-    )
+    for key, fmt, color, gid, label in (
+        ("peak_vertical_force_over_weight", "s-", "C0", "peak:foot", "peak F_y / rigid peak"),
+        ("cop_travel_over_foot", "d-", "C5", "cop_travel:foot", "CoP travel / rigid"),
+    ):
+        ax.plot(kf, _column(foot, key) / max(rigid[key], 1e-12), fmt, color=color, gid=gid,
+                label=label)
     ax.axhline(1.0, ls=":", color="0.5")
     ax.set_xscale("log")
     ax.set_xlabel("foot-joint stiffness [N m/rad]")
