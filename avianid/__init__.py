@@ -23,6 +23,7 @@ from .dynamics.inverse import Reactions, support_reactions
 from .errors import AvianidError, InputError, MorphologyError, SimulationError, UnknownNameError
 from .jobs.ground import GroundResult, run_ground, simulation_options, simulation_windows
 from .jobs.perch import PerchResult, run_perch
+from .jobs.result_dir import load_result
 from .kinematics.files import (
                        KinematicsFile,
                        KinematicsMetadata,
@@ -71,7 +72,7 @@ __all__ = [
     "center_of_pressure_from_wrench", "cog_bounds", "cog_bounds_dimensionless", "contact_stiffness",
     "deepen_tmt_drop", "DigitisingWarning", "fig3_cases", "fig6_cases", "G", "GroundResult", "InputError",
     "joint_compliance_experiment", "JointMotion", "KinematicsFile", "KinematicsMetadata",
-    "landmarks_to_angles", "LEG_JOINTS", "load_bird", "load_species", "load_trial", "load_urdf",
+    "landmarks_to_angles", "LEG_JOINTS", "load_bird", "load_result", "load_species", "load_trial", "load_urdf",
     "massless_leg_jump", "ModelVariant", "modulation_study", "Morphology", "MorphologyError",
     "PassiveJoint", "pd_convergence_study", "PerchResult", "planar_tipping", "Reactions", "read_kinematics",
     "read_landmarks", "read_mot", "relative_to_absolute", "relative_to_anatomical", "run_ground",

@@ -15,59 +15,31 @@ from .errors import AvianidError
 
 
 def print_json(obj) -> None:
-    from .jobs.output import dumps
+    from .jobs.files import dumps
 
     print(dumps(obj))
 
 
 # ---- info / build-urdf ------------------------------------------------------------------
 def _cmd_info(args) -> int:
-    from .model.bird import load_bird
-    from .model.morphology import load_species
+    from .jobs.model_info import model_info
 
-    morph = load_species(args.species)
-    perch = load_bird(morph, "perch")
-    ground = load_bird(morph, "ground")
-    perch_nw = load_bird(morph, "perch", wings=False)
-    a, b = morph.body_semi_axes_m
-    body = perch.model.inertias[perch.model.getJointId("hip")]
-    info = {
-        "species": morph.name,
-        "scientific_name": morph.scientific_name,
-        "source_file": morph.path,
-        "mass_kg": morph.mass_kg,
-        "leg_length_max_m": morph.leg_length_max_m,
-        "leg_length_max_definition": "femur + tibiotarsus + tarsometatarsus + front toe (digit III)",
-        "segment_lengths_m": {"femur": morph.femur_m, "tibiotarsus": morph.tibiotarsus_m,
-                              "tarsometatarsus": morph.tarsometatarsus_m,
-                              "front_toe": morph.front_toe_x_m, "rear_toe": -morph.rear_toe_x_m,
-                              "foot": morph.foot_length_m},
-        "joints": list(perch.joint_names),
-        "nq_perch": perch.model.nq,
-        "nq_ground": ground.model.nq,
-        "nq_perch_no_wings": perch_nw.model.nq,
-        "nq_ground_no_wings": perch_nw.model.nq + 3,
-        "body_semi_axes_m": [a, b],
-        "body_mass_kg": body.mass,
-        "body_inertia_about_cog_kg_m2": body.inertia.diagonal().tolist(),
-        "wing_mass_kg_each": morph.wing_mass_kg,
-        "wing_length_m": morph.wing_length_m,
-        "wing_segment_lengths_m": list(morph.wing_segment_lengths_m),
-    }
+    info = model_info(args.species)
     if args.json:
         print_json(info)
         return 0
-    print(f"{morph.name} ({morph.scientific_name}) from {morph.path}")
-    print(f"  mass {morph.mass_kg:g} kg; body {body.mass:.4g} kg with wings "
-          f"({morph.wing_mass_kg:.4g} kg per wing), spheroid a={a:.4g} m, b={b:.4g} m")
+    a, b = info["body_semi_axes_m"]
+    print(f"{info['species']} ({info['scientific_name']}) from {info['source_file']}")
+    print(f"  mass {info['mass_kg']:g} kg; body {info['body_mass_kg']:.4g} kg with wings "
+          f"({info['wing_mass_kg_each']:.4g} kg per wing), spheroid a={a:.4g} m, b={b:.4g} m")
     print("  body inertia about CoG (x, y, z) [kg m^2]: "
-          + ", ".join(f"{v:.4g}" for v in body.inertia.diagonal()))
+          + ", ".join(f"{v:.4g}" for v in info["body_inertia_about_cog_kg_m2"]))
     seg = info["segment_lengths_m"]
     print("  leg segments [m]: " + ", ".join(f"{k} {v:.4g}" for k, v in seg.items()))
-    print(f"  L_max = {morph.leg_length_max_m:.4g} m ({info['leg_length_max_definition']})")
-    print(f"  joints ({len(perch.joint_names)}): {', '.join(perch.joint_names)}")
-    print(f"  nq: perch {perch.model.nq}, ground {ground.model.nq} "
-          f"(without wings: perch {perch_nw.model.nq}, ground {perch_nw.model.nq + 3})")
+    print(f"  L_max = {info['leg_length_max_m']:.4g} m ({info['leg_length_max_definition']})")
+    print(f"  joints ({len(info['joints'])}): {', '.join(info['joints'])}")
+    print(f"  nq: perch {info['nq_perch']}, ground {info['nq_ground']} (without wings: perch "
+          f"{info['nq_perch_no_wings']}, ground {info['nq_ground_no_wings']})")
     return 0
 
 
@@ -75,8 +47,7 @@ def _cmd_build_urdf(args) -> int:
     from .model.morphology import available_species
     from .model.urdf import URDF_DIR, write_urdfs
 
-    names = args.species or available_species()
-    for p in write_urdfs(names, args.out or URDF_DIR):
+    for p in write_urdfs(args.species or available_species(), args.out or URDF_DIR):
         print(p)
     return 0
 
@@ -90,23 +61,10 @@ def _float_list(text: str) -> list[float]:
 
 
 def _cmd_stability_map(args) -> int:
-    from . import stability
+    from .jobs.stability_map_files import stability_map_job
 
-    smap = stability.stability_map(args.y_ratio, args.torque_ratio, args.angles)
-    if args.out:
-        from .jobs.output import staged_output, write_csv, write_json
-
-        with staged_output(args.out) as stage:
-            write_csv(stage / "stability_map.csv",
-                      {"angle_deg": smap.angles_deg, "x_aft": smap.x_aft, "x_fore": smap.x_fore},
-                      header_lines=[f"y_ratio: {smap.y_ratio}",
-                                    f"torque_ratio: {smap.torque_ratio}",
-                                    "x' = x_B / x_C (rear toe 0, front toe 1); eqs. 7-8"])
-            write_json(stage / "stability_map.json", smap.to_dict())
-            # fig. 5 draws three torque cases; the requested one is among them
-            ratios = sorted({0.0, -0.5, 0.5, smap.torque_ratio})
-            maps = [stability.stability_map(args.y_ratio, r) for r in ratios]
-            _figures(stage, "stability_map", maps=maps)
+    smap = stability_map_job(args.y_ratio, args.torque_ratio, args.angles, out=args.out,
+                             figures=_figures)
     if args.json:
         d = smap.to_dict()
         print_json({k: d[k] for k in ("angles_deg", "x_aft", "x_fore", "y_ratio", "torque_ratio")})
@@ -121,32 +79,16 @@ def _cmd_stability_map(args) -> int:
 
 # ---- kinematics / landmarks ------------------------------------------------------------
 def _cmd_kinematics(args) -> int:
-    import numpy as np
+    from .jobs.conversions import kinematics_summary
 
-    from .kinematics.files import read_kinematics, write_mot
-
-    kf = read_kinematics(args.file)
-    motion = kf.motion(cutoff_hz=args.cutoff_hz)
-    md = kf.metadata
-    q = kf.relative()
-    info = {
-        "file": str(args.file), "species": md.species, "convention": md.convention,
-        "provenance": md.provenance, "source": md.source, "sampling": md.sampling,
-        "angle_unit": md.angle_unit, "toe_off_time_s": md.toe_off_time_s,
-        "rows": int(kf.t.size), "t_start_s": float(kf.t[0]), "t_end_s": float(kf.t[-1]),
-        "joints": {n: {"min_deg": float(np.degrees(q[:, i].min())),
-                       "max_deg": float(np.degrees(q[:, i].max()))}
-                   for i, n in enumerate(kf.joint_names)},
-    }
-    if args.to_mot:
-        write_mot(args.to_mot, motion.sample(kf.t))
-        info["wrote_mot"] = str(args.to_mot)
+    info = kinematics_summary(args.file, cutoff_hz=args.cutoff_hz, to_mot=args.to_mot)
     if args.json:
         print_json(info)
         return 0
-    print(f"{args.file}: {md.provenance} {md.convention} kinematics of {md.species}, "
-          f"{info['rows']} rows over [{kf.t[0]:g}, {kf.t[-1]:g}] s ({md.sampling})")
-    print(f"  source: {md.source}")
+    print(f"{args.file}: {info['provenance']} {info['convention']} kinematics of "
+          f"{info['species']}, {info['rows']} rows over [{info['t_start_s']:g}, "
+          f"{info['t_end_s']:g}] s ({info['sampling']})")
+    print(f"  source: {info['source']}")
     for n, r in info["joints"].items():
         print(f"  {n:<26} {r['min_deg']:8.2f} .. {r['max_deg']:8.2f} deg (relative coordinates)")
     if args.to_mot:
@@ -155,24 +97,25 @@ def _cmd_kinematics(args) -> int:
 
 
 def _cmd_landmarks(args) -> int:
-    from .kinematics.files import KinematicsFile, KinematicsMetadata, read_landmarks, write_kinematics
-    from .kinematics.trajectory import landmarks_to_angles
+    from .jobs.conversions import convert_landmarks
 
-    lm = read_landmarks(args.file, fps=args.fps, facing=args.facing, y_axis=args.y_axis)
-    ang = landmarks_to_angles(lm, max_length_variation=args.max_length_variation)
+    ang = convert_landmarks(args.file, fps=args.fps, facing=args.facing, y_axis=args.y_axis,
+                            max_length_variation=args.max_length_variation,
+                            species=args.species, out=args.out)
     print(ang.lengths.summary())
     if args.out:
-        kf = KinematicsFile(
-            metadata=KinematicsMetadata(species=args.species, convention="relative",
-                                        provenance="measured", source=f"landmarks {args.file}",
-                                        angle_unit="deg", sampling="dense"),
-            t=ang.t, columns=ang.joint_names, values=ang.q, source=str(args.out))
-        write_kinematics(args.out, kf)
         print(f"wrote {args.out} ({len(ang.t)} frames, relative joint angles, sampling: dense)")
     return 0
 
 
 # ---- perch / ground --------------------------------------------------------------------
+def _figures(job: str, stage, **results) -> list:
+    """Write a job's figures into ``stage`` (matplotlib, via the leaf viz package)."""
+    from .viz.jobs import figures_for_job
+
+    return figures_for_job(job, stage, **results)
+
+
 def _model_options(args):
     from .jobs.inputs import ModelOptions
 
@@ -181,24 +124,6 @@ def _model_options(args):
                         slenderness=getattr(args, "slenderness", None),
                         cog_shift_m=getattr(args, "cog_shift", 0.0) or 0.0,
                         foot=getattr(args, "foot", "rigid"))
-
-
-def _write_result_dir(out, job: str, info: dict, columns: dict, replay, figures: dict) -> None:
-    """All-or-nothing: timeseries.csv (with replay columns), run.json, figures."""
-    from .jobs.output import staged_output, write_csv, write_json
-    from .viz.replay import replay_columns
-
-    with staged_output(out) as stage:
-        cols = dict(columns)
-        cols.update(replay_columns(replay))
-        write_csv(stage / "timeseries.csv", cols,
-                  header_lines=[f"avianid {job} result; units in the column names; angles in deg"
-                                " except the replay columns (rad)",
-                                "kinematics: " + ("RECONSTRUCTED (not measured)"
-                                                  if info.get("reconstructed") else
-                                                  "as given by the user")])
-        write_json(stage / "run.json", info)
-        _figures(stage, job, **figures)
 
 
 def perch_options(args):
@@ -210,24 +135,10 @@ def perch_options(args):
                         sample_step_s=args.sample_step, aero=bool(args.aero))
 
 
-def run_perch_job(args):
-    """The perch job as the CLI runs it: returns (info, PerchResult, PerchResult-without-wings)."""
-    from .jobs.perch import perch_job
-
-    job = perch_job(perch_options(args))
-    return job.info, job.result, job.without_wings
-
-
 def _cmd_perch(args) -> int:
-    info, result, no_wings = run_perch_job(args)
-    if args.out:
-        from .jobs.results import perch_columns
-        from .viz.replay import replay_from_reactions
+    from .jobs.run import run_job
 
-        replay = replay_from_reactions(result.bird, result.trajectory, result.reactions,
-                                       label=f"{info['species']} perch take-off")
-        _write_result_dir(args.out, "perch", info, perch_columns(result), replay,
-                          {"result": result, "without_wings": no_wings})
+    info = run_job(perch_options(args), out=args.out, figures=_figures).info
     if args.json:
         print_json(info)
         return 0
@@ -298,27 +209,14 @@ def ground_options(args, stiffness=None):
                          foot_damping=args.foot_damping, aero=bool(args.aero))
 
 
-def run_ground_job(args, stiffness=None):
-    """The ground job as the CLI runs it: returns (info, GroundResult)."""
-    from .jobs.ground import ground_job
-
-    job = ground_job(ground_options(args, stiffness))
-    return job.info, job.result
+def _when(x) -> str:
+    return "none" if x is None else f"{x:.4f} s"
 
 
 def _cmd_ground(args) -> int:
-    info, result = run_ground_job(args)
-    if args.out:
-        from .jobs.results import ground_columns
-        from .viz.replay import replay_from_simulation
+    from .jobs.run import run_job
 
-        replay = replay_from_simulation(result.bird, result.simulation,
-                                        label=f"{info['species']} ground take-off")
-        _write_result_dir(args.out, "ground", info,
-                          ground_columns(result, info["experimental_toe_off_time_s"]), replay,
-                          {"results": {str(info["stiffness"]): result.simulation},
-                           "bird": result.bird,
-                           "toe_off_time_s": info["experimental_toe_off_time_s"]})
+    info = run_job(ground_options(args), out=args.out, figures=_figures).info
     if args.json:
         print_json(info)
         return 0
@@ -332,12 +230,8 @@ def _cmd_ground(args) -> int:
               f"{info['pitch_rate_at_take_off_deg_s']:.0f} deg/s")
     else:
         print("  no take-off before the end of the kinematics")
-
-    def when(x):
-        return "none" if x is None else f"{x:.4f} s"
-
-    print(f"  rear toe off: {when(info['rear_toe_off_time_s'])}; tipping onto the front toe: "
-          f"{when(info['tipping_time_s'])}")
+    print(f"  rear toe off: {_when(info['rear_toe_off_time_s'])}; tipping onto the front toe: "
+          f"{_when(info['tipping_time_s'])}")
     stutters = ", ".join(f"{x:.4f}" for x in info["stutter_times_s"])
     print(f"  stutter: {('yes, at ' + stutters + ' s') if info['stutter'] else 'no'}")
     print(f"  peak vertical force {info['peak_vertical_force_over_weight']:.2f} body weights; "
@@ -355,28 +249,16 @@ def _cmd_ground(args) -> int:
     return 0
 
 
-# ---- replay ------------------------------------------------------------------------------
+# ---- replay / bench / reproduce ---------------------------------------------------------
 def _cmd_replay(args) -> int:
-    import json
-    from pathlib import Path
-
     from .errors import InputError
-    from .jobs.output import read_csv_columns
-    from .model.bird import load_bird
+    from .jobs.result_dir import load_result
 
-    d = Path(args.result_dir)
-    run, ts = d / "run.json", d / "timeseries.csv"
-    for p in (run, ts):
-        if not p.exists():
-            raise InputError("not an avianid result directory (write one with "
-                             "`avianid perch --out DIR` or `avianid ground --out DIR`)",
-                             source=str(p))
-    info = json.loads(run.read_text())
-    bird = load_bird(info["species"], "ground", **info["model_options"])
-    from .viz import ReplayStyle, replay_from_columns, write_static_html
+    if not (args.html or args.open):
+        raise InputError("say what to do: --html FILE and/or --open", field="replay")
+    replay = load_result(args.result_dir).replay
+    from .viz import ReplayStyle, write_static_html
 
-    replay = replay_from_columns(bird, read_csv_columns(ts), label=f"{info['species']} "
-                                 f"{info['job']} take-off", source=str(ts))
     style = ReplayStyle(fps=args.fps, max_frames=args.max_frames)
     if args.html:
         write_static_html(replay, args.html, style)
@@ -394,99 +276,27 @@ def _cmd_replay(args) -> int:
                     time.sleep(1.0)
             except KeyboardInterrupt:
                 pass
-    if not (args.html or args.open):
-        raise InputError("say what to do: --html FILE and/or --open", field="replay")
     return 0
 
 
 def _cmd_bench(args) -> int:
-    from .studies.bench import run_bench
+    from .studies.bench import format_bench, run_bench
 
     r = run_bench(sweep=not args.no_sweep, repeats=args.repeats, dynamic=not args.no_dynamic)
     if args.json:
         print_json(r)
-        return 0
-    g, inv = r["ground"], r["inverse"]
-    print(f"ground take-off, guinea fowl, firm ground ({g['trial']}); reference RK4 at 2.5e-6 s: "
-          f"{g['reference']['take_off_speed_m_s']:.4f} m/s at "
-          f"{g['reference']['take_off_angle_deg']:.3f} deg")
-    print(f"  RK4 1e-5 s : {g['rk4_wall_s']:.3f} s, {g['rk4_dynamics_evaluations']} evaluations, "
-          f"{g['rk4_us_per_evaluation']:.2f} us/evaluation; speed error "
-          f"{100 * g['rk4_take_off_speed_rel_error']:.4f} %, angle error "
-          f"{g['rk4_take_off_angle_error_deg']:.4f} deg")
-    print(f"  adaptive   : {g['fast_wall_s']:.3f} s, {g['fast_dynamics_evaluations']} evaluations, "
-          f"{g['fast_speedup_vs_rk4']:.1f}x faster than RK4; speed error "
-          f"{100 * g['fast_take_off_speed_rel_error']:.4f} %, angle error "
-          f"{g['fast_take_off_angle_error_deg']:.4f} deg")
-    print(f"inverse dynamics (dove perch trial, nv = {inv['nv']}): "
-          f"{inv['inverse_dynamics_samples_per_s']:,.0f} samples/s")
-    if "sweep" in r:
-        for run in r["sweep"]["runs"]:
-            print(f"sweep (16 ground cases): {run['workers']} worker(s) "
-                  f"{run['cases_per_s']:.2f} cases/s")
-    for name, d in r.get("dynamic", {}).items():
-        print(f"dynamic run {name:17s}: {d['wall_s']:.2f} s, {d['dynamics_evaluations']} "
-              f"evaluations (Radau); take-off {100 * d['take_off_speed_change']:+.3f} %, "
-              f"{d['take_off_angle_change_deg']:+.3f} deg vs kinematic")
-    print(r["note"])
+    else:
+        print(format_bench(r))
     return 0
 
 
 def _cmd_reproduce(args) -> int:
     import time
 
-    from .jobs.output import staged_output, write_csv, write_json
-    from .jobs.results import ground_columns, perch_columns
-    from .studies.reproduce import report_markdown, run_reproduction
-    from .viz import ReplayStyle, replay_from_reactions, replay_from_simulation, write_static_html
-    from .viz.plots import figures_for_job
+    from .studies.reproduce_files import write_reproduction
 
     t0 = time.perf_counter()
-    rep = run_reproduction(progress=not args.quiet)
-    files = []
-    with staged_output(args.out) as stage:
-        def rel(paths):
-            files.extend(str(p.relative_to(stage)) for p in paths)
-
-        fig = stage / "figures"
-        fig.mkdir()
-        rel(figures_for_job("stability_map", fig, maps=rep.results["stability_maps"]))
-        rel(figures_for_job("toe_off", fig, results=rep.results["toe_off"]))
-        tips, jumpers = rep.results["tipping"]
-        rel(figures_for_job("tipping", fig, results=tips, jumpers=jumpers))
-        rw, rn = rep.results["perch"]
-        rel(figures_for_job("perch", fig, result=rw, without_wings=rn))
-        bird, runs, T = rep.results["ground"]
-        rel(figures_for_job("ground", fig, results={k: r.simulation for k, r in runs.items()},
-                            bird=bird, toe_off_time_s=T))
-        from .viz.compliance import plot_joint_compliance
-
-        plot_joint_compliance(rep.results["compliance"], path=fig / "joint_compliance.png")
-        rel([fig / "joint_compliance.png"])
-        csv = stage / "csv"
-        csv.mkdir()
-        rel([write_csv(csv / "perch_diamond_dove_wings.csv", perch_columns(rw)),
-             write_csv(csv / "perch_diamond_dove_no_wings.csv", perch_columns(rn))])
-        rel([write_csv(csv / f"ground_guinea_fowl_{k}.csv", ground_columns(r, T))
-             for k, r in runs.items()])
-        html = stage / "replays"
-        html.mkdir()
-        style = ReplayStyle(max_frames=args.max_frames)
-        rel([write_static_html(replay_from_reactions(rw.bird, rw.trajectory, rw.reactions,
-                                                     label="diamond dove perch take-off"),
-                               html / "perch_diamond_dove.html", style)])
-        for k in ("soft", "firm"):
-            rel([write_static_html(replay_from_simulation(runs[k].bird, runs[k].simulation,
-                                                          label=f"guinea fowl, {k} ground"),
-                                   html / f"ground_guinea_fowl_{k}.html", style)])
-        rep.timings_s["figures, tables and replays"] = time.perf_counter() - t0 - sum(
-            rep.timings_s.values())
-        rows = [dict(r.__dict__) for r in rep.rows]
-        rel([write_json(stage / "report.json", {"rows": rows, "timings_s": rep.timings_s}),
-             write_json(stage / "joint_compliance.json",
-                        {"experiment": rep.results["compliance"],
-                         "pd_convergence": rep.results["pd_convergence"]})])
-        (stage / "REPORT.md").write_text(report_markdown(rep, files=files), encoding="utf-8")
+    rep = write_reproduction(args.out, max_frames=args.max_frames, progress=not args.quiet)
     n_ok = sum(r.agrees is True for r in rep.rows)
     n_no = sum(r.agrees is False for r in rep.rows)
     print(f"avianid reproduce: {n_ok} of {len(rep.rows)} paper statements agree, {n_no} do not "
@@ -495,14 +305,12 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
-def _figures(stage, job: str, **results) -> list:
-    """Write a job's figures into ``stage`` (matplotlib, via the leaf viz package)."""
-    from .viz.jobs import figures_for_job
-
-    return figures_for_job(job, stage, **results)
-
-
 def build_parser() -> argparse.ArgumentParser:
+    from .dynamics.actuation import ACTUATION_MODES
+    from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M
+    from .jobs.ground import INTEGRATOR_CHOICES
+    from .model.urdf import FOOT_MODELS
+
     p = argparse.ArgumentParser(prog="avianid", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -581,12 +389,13 @@ def build_parser() -> argparse.ArgumentParser:
                        "springs (rocking, stutter, tipping, take-off)")
     add_trial_args(s, "ground")
     s.add_argument("--stiffness", type=_stiffness, default="firm",
-                   help="soft (2 kN/m), firm (40 kN/m), hard (80 kN/m) or a value in N/m")
-    s.add_argument("--integrator", choices=("rk4", "adaptive"), default=None,
+                   help=", ".join(f"{k} ({v / 1e3:g} kN/m)" for k, v in STIFFNESS_PRESETS_N_PER_M.items())
+                   + " or a value in N/m")
+    s.add_argument("--integrator", choices=INTEGRATOR_CHOICES, default=None,
                    help="default: rk4 for the paper's model, adaptive (implicit Radau) when "
                    "joints are pd/elastic or the foot is articulated (those runs are stiff)")
     s.add_argument("--dt", type=float, default=1e-5, help="RK4 step [s] (paper: 1e-5)")
-    s.add_argument("--actuation", choices=("kinematic", "pd", "elastic"), default="kinematic",
+    s.add_argument("--actuation", choices=ACTUATION_MODES, default="kinematic",
                    help="leg joints follow the kinematics exactly (the paper's), by PD "
                    "tracking, or through series-elastic springs")
     s.add_argument("--joint-stiffness", type=_per_joint_arg, default=None,
@@ -597,7 +406,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "on each joint's locked inertia)")
     s.add_argument("--feedforward", action="store_true",
                    help="pd/elastic: add the fixed-foot inverse-dynamics torque")
-    s.add_argument("--foot", choices=("rigid", "articulated"), default="rigid",
+    s.add_argument("--foot", choices=FOOT_MODELS, default="rigid",
                    help="one rigid foot segment (the paper's) or hallux + two digit-III "
                    "segments on passive springs with three contacts")
     s.add_argument("--foot-stiffness", type=float, default=None,

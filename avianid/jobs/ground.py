@@ -1,6 +1,6 @@
 """The ground take-off job: a trial simulated on compliant toe springs, with its stability.
 
-:func:`run_ground` runs :func:`avianid.simulate.engine.simulate` on a bird's ground model and adds
+:func:`run_ground` runs :func:`avianid.simulate.simulate` on a bird's ground model and adds
 the stability windows over time (:func:`simulation_windows`).  The support at each sample
 is the set of loaded toes (normal force > 0): both toes give the foot's window, one toe a
 line (the paper's collapsed window after rear-toe off), none no window (NaN, in flight).
@@ -13,15 +13,23 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..conventions import G
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
-from ..simulate.engine import SimulationResult, SimulationSettings, simulate
+from ..simulate import SimulationSettings, simulate
 from ..stability import StabilityWindows, stability_windows
 from .inputs import DEFAULT_SPECIES, ModelOptions, job_bird, job_trial
+
+if TYPE_CHECKING:
+    from ..simulate.engine import SimulationResult
+
+INTEGRATOR_CHOICES: tuple[str, ...] = ("rk4", "adaptive")
+"""The integrators a job can name (the CLI's ``--integrator`` choices); to be taken from the
+simulate layer's registry once it exports one."""
 
 
 def _nan_windows(n: int) -> StabilityWindows:
@@ -74,8 +82,8 @@ def simulation_options(actuation: str = "kinematic", *, joint_stiffness=None, jo
                        armature=None, foot: str = "rigid",
                        foot_stiffness: float = FOOT_DEFAULT_STIFFNESS_N_M_PER_RAD,
                        foot_damping: float = FOOT_DEFAULT_DAMPING_N_M_S_PER_RAD) -> dict:
-    """The :func:`avianid.simulate.engine.simulate` keywords of a joint-actuation and foot choice
-    (GitHub issue 8), as the CLI and the sweeps name them; {} for the paper's model.
+    """The :func:`avianid.simulate.simulate` keywords of a joint-actuation and foot choice,
+    as the CLI and the sweeps name them; {} for the paper's model.
 
     actuation "kinematic" | "pd" | "elastic" with joint_stiffness (K_p or spring k, a number
     or a mapping joint -> N m/rad; required unless kinematic), joint_damping (K_d or c;
@@ -107,7 +115,7 @@ def simulation_options(actuation: str = "kinematic", *, joint_stiffness=None, jo
     elif armature is not None:
         out["actuation"] = Actuation.kinematic(armature_kg_m2=armature)
     if foot == "articulated":
-        from ..simulate.engine import articulated_foot_joints
+        from ..simulate import articulated_foot_joints
 
         out["passive_joints"] = articulated_foot_joints(foot_stiffness, foot_damping)
         out["contact_frames"] = ARTICULATED_FOOT_CONTACTS

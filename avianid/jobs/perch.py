@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import stability
+from .._checks import positive
 from ..dynamics.inverse import Reactions, support_reactions
 from ..errors import InputError
 from ..model.bird import BirdModel
@@ -147,6 +148,9 @@ class PerchOptions:
     sample_step_s: float = 1e-3
     aero: bool = False
     compare_without_wings: bool = True
+
+    def __post_init__(self) -> None:
+        positive(self.sample_step_s, "sample_step_s")
 
 
 @dataclass(frozen=True)

@@ -5,9 +5,10 @@
   dynamics evaluations, microseconds per evaluation, take-off speed and angle errors.
 * Inverse dynamics: samples per second of the perch job's RNEA pass on the dove trial.
 * Sweeps: cases per second of a 16-case ground sweep on 1 and 2 local workers.
-* Dynamic runs (issue 8): the same trial with PD joints (K_p = 1e4 N m/rad), series-elastic
-  joints (10 m g L_max per rad) and the articulated foot, on the implicit Radau
-  integrator: wall time, evaluations and the take-off change from the kinematic run.
+* Dynamic runs (joint actuation, articulated foot): the same trial with PD joints
+  (K_p = 1e4 N m/rad), series-elastic joints (10 m g L_max per rad) and the articulated
+  foot, on the implicit Radau integrator: wall time, evaluations and the take-off change
+  from the kinematic run.
 
 The machine is shared and noisy: compare ratios within one run, not absolute numbers
 across runs.  Each timing is the best of ``repeats`` runs.
@@ -21,7 +22,7 @@ from ..dynamics.inverse import support_reactions
 from ..jobs.ground import run_ground
 from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import load_bird
-from ..simulate.engine import SimulationSettings
+from ..simulate import SimulationSettings
 
 
 def _best(fn, repeats: int):
@@ -123,3 +124,35 @@ def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True) -> 
         out["dynamic"] = bench_dynamic()
     out["note"] = ("best of repeated runs on a shared machine; compare ratios within one run")
     return out
+
+
+def format_bench(r: dict) -> str:
+    """The human summary of :func:`run_bench`'s result ``r`` (what ``avianid bench`` prints).
+
+    r: the dict :func:`run_bench` returns.
+    """
+    g, inv = r["ground"], r["inverse"]
+    lines = [
+        f"ground take-off, guinea fowl, firm ground ({g['trial']}); reference RK4 at 2.5e-6 s: "
+        f"{g['reference']['take_off_speed_m_s']:.4f} m/s at "
+        f"{g['reference']['take_off_angle_deg']:.3f} deg",
+        f"  RK4 1e-5 s : {g['rk4_wall_s']:.3f} s, {g['rk4_dynamics_evaluations']} evaluations, "
+        f"{g['rk4_us_per_evaluation']:.2f} us/evaluation; speed error "
+        f"{100 * g['rk4_take_off_speed_rel_error']:.4f} %, angle error "
+        f"{g['rk4_take_off_angle_error_deg']:.4f} deg",
+        f"  adaptive   : {g['fast_wall_s']:.3f} s, {g['fast_dynamics_evaluations']} evaluations, "
+        f"{g['fast_speedup_vs_rk4']:.1f}x faster than RK4; speed error "
+        f"{100 * g['fast_take_off_speed_rel_error']:.4f} %, angle error "
+        f"{g['fast_take_off_angle_error_deg']:.4f} deg",
+        f"inverse dynamics (dove perch trial, nv = {inv['nv']}): "
+        f"{inv['inverse_dynamics_samples_per_s']:,.0f} samples/s",
+    ]
+    if "sweep" in r:
+        lines += [f"sweep (16 ground cases): {run['workers']} worker(s) "
+                  f"{run['cases_per_s']:.2f} cases/s" for run in r["sweep"]["runs"]]
+    lines += [f"dynamic run {name:17s}: {d['wall_s']:.2f} s, {d['dynamics_evaluations']} "
+              f"evaluations (Radau); take-off {100 * d['take_off_speed_change']:+.3f} %, "
+              f"{d['take_off_angle_change_deg']:+.3f} deg vs kinematic"
+              for name, d in r.get("dynamic", {}).items()]
+    lines.append(r["note"])
+    return "\n".join(lines)

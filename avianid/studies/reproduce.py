@@ -24,7 +24,7 @@ from ..jobs.ground import GroundResult, run_ground
 from ..jobs.perch import run_perch
 from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import build_model, load_bird
-from ..simulate.engine import SimulationSettings
+from ..simulate import SimulationSettings
 
 STIFFNESSES = ("soft", "firm", "hard")
 FRAME_GF_S = 0.02
@@ -110,7 +110,7 @@ def analytic_rows(rep: Reproduction):
         spring_stutter_case,
     )
     from ..model.toy_jumper import ToyJumper, analytic_tipping_time, figure_6_motion, toy_jumper_urdf_string
-    from ..simulate.engine import simulate
+    from ..simulate import simulate
 
     cases = fig3_cases()
     jumps = {k: massless_leg_jump(p, 1.0, 0.2) for k, p in cases.items()}
@@ -456,14 +456,14 @@ def modulation_rows(rep: Reproduction, bird, trial):
 
 
 COMPLIANCE_JOINT_STIFFNESS_OVER_MGL = (1000.0, 100.0, 20.0, 10.0)
-"""Series-elastic stiffnesses of the REPORT's issue-8 rows, / (m g L_max); the bundled sweep
+"""Series-elastic stiffnesses of the REPORT's joint-compliance rows, / (m g L_max); the bundled sweep
 ``joint_compliance`` and :func:`avianid.studies.joint_compliance.joint_compliance_experiment` go wider."""
 COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD = (4000.0, 40.0, 4.0)
 COMPLIANCE_PD_GAINS_N_M_PER_RAD = (1e2, 1e3, 3e3, 1e4, 1e5, 1e6)
 
 
 def compliance_rows(rep: Reproduction):
-    """Beyond the paper (GitHub issue 8): PD and series-elastic joints, articulated foot, on
+    """Beyond the paper: PD and series-elastic joints, articulated foot, on
     the bundled guinea fowl trial, firm ground (adaptive integrator)."""
     from .joint_compliance import joint_compliance_experiment, pd_convergence_study
 

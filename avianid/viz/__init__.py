@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import importlib
 
+# ".jobs.replay" is relative to this package's parent: avianid.jobs.replay (a job output)
 _EXPORTS = {
-    "ReplayData": "replay",
-    "replay_from_reactions": "replay",
-    "replay_from_simulation": "replay",
-    "replay_columns": "replay",
-    "replay_from_columns": "replay",
+    "ReplayData": ".jobs.replay",
+    "replay_from_reactions": ".jobs.replay",
+    "replay_from_simulation": ".jobs.replay",
+    "replay_columns": ".jobs.replay",
+    "replay_from_columns": ".jobs.replay",
     "ReplayStyle": "scene",
     "draw_replay": "scene",
     "static_html": "scene",

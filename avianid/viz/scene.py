@@ -47,7 +47,7 @@ import pinocchio as pin
 
 from ..conventions import G
 from ..errors import InputError
-from .replay import ReplayData
+from ..jobs.replay import ReplayData
 
 try:
     with warnings.catch_warnings():

@@ -1,7 +1,8 @@
 """What a replay shows: the bird's configurations and the stability overlays, frame by frame.
 
 :class:`ReplayData` is the one input of the meshcat replay (:mod:`avianid.viz.scene` draws
-it, :mod:`avianid.viz.server` serves it live).  It holds plain arrays in the world frame of
+it, :mod:`avianid.viz.server` serves it live); it is a job output, written into and read
+back from a result directory (:mod:`avianid.jobs.result_dir`).  It holds plain arrays in the world frame of
 :mod:`avianid.conventions` (x forward, y up; angles anticlockwise from +x), so any result
 -- perch inverse dynamics, a ground simulation -- can be replayed once it is turned into
 one.  :func:`replay_from_reactions` does that for support reactions (perch results).
@@ -23,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import stability
+from .._checks import finite
 from ..conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, G
 from ..errors import InputError
 from ..model.bird import BirdModel
@@ -114,9 +116,7 @@ class ReplayData:
              _array(points, "contact_points_world", shape, allow_nan=True))
         set_(self, "contact_forces_world",
              _array(forces, "contact_forces_world", shape, allow_nan=True))
-        if not np.isfinite(self.ground_y_m):
-            raise InputError("must be finite", field="ground_y_m", value=self.ground_y_m)
-        set_(self, "ground_y_m", float(self.ground_y_m))
+        set_(self, "ground_y_m", finite(self.ground_y_m, "ground_y_m"))
 
     @property
     def n_frames(self) -> int:
@@ -229,7 +229,7 @@ def replay_from_simulation(bird: BirdModel, result, windows=None, *,
     :func:`avianid.jobs.ground.simulation_windows`: the loaded toes' window).  Per-toe ground
     forces are drawn at the toes; nothing for a toe carrying no load.
     """
-    from ..jobs.ground import simulation_windows
+    from .ground import simulation_windows
 
     if result.q.shape[1] != bird.model.nq:
         raise InputError(f"the result has {result.q.shape[1]} coordinates, the model "

@@ -1,4 +1,4 @@
-"""Writing job results: CSV time series, JSON summaries and figures, all-or-nothing.
+"""Result files: atomic (staged) output directories, CSV columns and JSON, written and read.
 
 A job writes into a fresh staging directory beside the target; only when every file is
 written are they moved into the target directory.  A failure part-way leaves the target
@@ -72,10 +72,12 @@ def jsonable(obj):
 
 
 def dumps(obj) -> str:
+    """``obj`` as indented JSON (through :func:`jsonable`)."""
     return json.dumps(jsonable(obj), indent=2, allow_nan=False)
 
 
 def write_json(path: str | Path, obj) -> Path:
+    """Write ``obj`` as JSON (:func:`dumps`) to ``path``."""
     path = Path(path)
     path.write_text(dumps(obj) + "\n", encoding="utf-8")
     return path

@@ -1,0 +1,176 @@
+"""A job's result directory, the one writer and the one reader of it.
+
+``write_result(out, job)`` writes, all-or-nothing (:func:`avianid.jobs.files.staged_output`):
+
+* ``timeseries.csv``: the job's table (:mod:`avianid.jobs.tables`) and the replay columns
+  (:func:`avianid.jobs.replay.replay_columns`), 9 significant digits;
+* ``run.json``: the job's ``info`` (its JSON summary, as ``--json`` prints it);
+* the job's figures, through a ``figures`` callable given by the caller (the figures live
+  in the leaf :mod:`avianid.viz`, above this layer).
+
+``load_result(dir)`` reads it back: the info, the columns, the bird model rebuilt from the
+info's species and model options, and the replay.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..model.bird import BirdModel
+from .files import read_csv_columns, staged_output, write_csv, write_json
+from .ground import GroundJob
+from .inputs import ModelOptions, job_bird
+from .perch import PerchJob
+from .replay import (
+    ReplayData,
+    replay_columns,
+    replay_from_columns,
+    replay_from_reactions,
+    replay_from_simulation,
+)
+from .tables import ground_columns, perch_columns
+
+RUN_FILE = "run.json"
+TIMESERIES_FILE = "timeseries.csv"
+
+FiguresWriter = Callable[..., list]
+"""``figures(job_name, stage_dir, **results)``: writes a job's figures into ``stage_dir``
+(e.g. :func:`avianid.viz.jobs.figures_for_job`)."""
+
+
+def _label(info: dict) -> str:
+    return f"{info['species']} {info['job']} take-off"
+
+
+def job_replay(job: PerchJob | GroundJob) -> ReplayData:
+    """What the replay of ``job`` draws (the perch reactions or the ground simulation).
+
+    job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
+    """
+    r = job.result
+    if isinstance(job, PerchJob):
+        return replay_from_reactions(r.bird, r.trajectory, r.reactions, label=_label(job.info))
+    return replay_from_simulation(r.bird, r.simulation, label=_label(job.info))
+
+
+def job_columns(job: PerchJob | GroundJob) -> dict[str, np.ndarray]:
+    """The job's time-series table (without the replay columns).
+
+    job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
+    """
+    if isinstance(job, PerchJob):
+        return perch_columns(job.result)
+    return ground_columns(job.result, job.info["experimental_toe_off_time_s"])
+
+
+def job_figures(job: PerchJob | GroundJob) -> dict:
+    """The keywords of the job's figures (see :func:`avianid.viz.jobs.figures_for_job`).
+
+    job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
+    """
+    if isinstance(job, PerchJob):
+        return {"result": job.result, "without_wings": job.without_wings}
+    info = job.info
+    return {"results": {str(info["stiffness"]): job.result.simulation}, "bird": job.result.bird,
+            "toe_off_time_s": info["experimental_toe_off_time_s"]}
+
+
+def write_result(out: str | Path, job: PerchJob | GroundJob, *,
+                 figures: FiguresWriter | None = None) -> Path:
+    """Write ``job``'s result directory ``out``, all-or-nothing; returns ``out``.
+
+    out: the result directory (created or updated; untouched when anything fails).
+    job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
+    figures: ``figures(job_name, stage_dir, **results)`` writing the figures into the
+        staging directory; None: no figures.
+    """
+    info = job.info
+    name = info["job"]
+    with staged_output(out) as stage:
+        cols = dict(job_columns(job))
+        cols.update(replay_columns(job_replay(job)))
+        write_csv(stage / TIMESERIES_FILE, cols,
+                  header_lines=[f"avianid {name} result; units in the column names; angles in deg"
+                                " except the replay columns (rad)",
+                                "kinematics: " + ("RECONSTRUCTED (not measured)"
+                                                  if info.get("reconstructed") else
+                                                  "as given by the user")])
+        write_json(stage / RUN_FILE, info)
+        if figures is not None:
+            figures(name, stage, **job_figures(job))
+    return Path(out)
+
+
+@dataclass(frozen=True)
+class LoadedResult:
+    """A result directory read back.
+
+    path: the directory.
+    info: ``run.json`` (the job's JSON summary; NaN and inf were written as null).
+    columns: ``timeseries.csv``, column name -> (n,) array, in the file's order.
+    bird: the job's model rebuilt from ``info``'s species and ``model_options``.
+    replay: the replay rebuilt from the columns (:func:`avianid.jobs.replay.replay_from_columns`).
+    """
+
+    path: Path
+    info: dict
+    columns: dict[str, np.ndarray]
+    bird: BirdModel
+    replay: ReplayData
+
+    @property
+    def job(self) -> str:
+        """"perch" or "ground"."""
+        return self.info["job"]
+
+
+_NOT_A_RESULT = ("not an avianid result directory (write one with `avianid perch --out DIR` or "
+                 "`avianid ground --out DIR`)")
+
+
+def _read_info(path: Path) -> dict:
+    try:
+        info = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise InputError(f"unreadable run summary ({err}); {_NOT_A_RESULT}",
+                         source=str(path)) from err
+    if not isinstance(info, dict):
+        raise InputError(f"expected a JSON object; {_NOT_A_RESULT}", source=str(path))
+    for key in ("job", "species", "model_options"):
+        if key not in info:
+            raise InputError(f"missing key; {_NOT_A_RESULT}", source=str(path), field=key)
+    if info["job"] not in ("perch", "ground"):
+        raise InputError("expected 'perch' or 'ground'", source=str(path), field="job",
+                         value=info["job"])
+    if not isinstance(info["model_options"], dict):
+        raise InputError("expected an object", source=str(path), field="model_options")
+    return info
+
+
+def load_result(result_dir: str | Path) -> LoadedResult:
+    """Read a result directory written by :func:`write_result` (``avianid perch|ground --out``).
+
+    result_dir: the directory holding ``run.json`` and ``timeseries.csv``.
+    Raises :class:`avianid.errors.InputError` naming the file when one is missing or invalid.
+    """
+    d = Path(result_dir)
+    run, ts = d / RUN_FILE, d / TIMESERIES_FILE
+    for p in (run, ts):
+        if not p.is_file():
+            raise InputError(_NOT_A_RESULT, source=str(p))
+    info = _read_info(run)
+    bird = job_bird(info["species"], ModelOptions.from_dict(info["model_options"],
+                                                            source=str(run)))
+    columns = read_csv_columns(ts)
+    replay = replay_from_columns(bird, columns, label=_label(info), source=str(ts))
+    return LoadedResult(path=d, info=info, columns=columns, bird=bird, replay=replay)
+
+
+__all__ = ["LoadedResult", "RUN_FILE", "TIMESERIES_FILE", "job_columns", "job_figures",
+           "job_replay", "load_result", "write_result"]
