@@ -1,9 +1,13 @@
 """The README's main job, end to end: `avianid reproduce` writes the report, figures,
-tables and replays, and the report has a row for each of the paper's statements."""
+tables and replays, and the report has a row for each of the paper's statements; its
+report.json is the one stored before the package was layered (numbers to 1e-9)."""
 
 import json
+import re
 
-from .conftest import run_cli
+import pytest
+
+from .conftest import ROOT, run_cli
 
 EXPECTED_FILES = [
     "REPORT.md", "report.json",
@@ -15,11 +19,27 @@ EXPECTED_FILES = [
     "figures/joint_compliance.png", "joint_compliance.json",
 ]
 
+BASELINE = ROOT / "tests" / "data" / "reproduce_report_baseline.json"
+REL_TOL = 1e-9
+"""Relative tolerance on the numbers in the report's ``toolkit`` strings."""
+ABS_TOL = 1e-9
+"""Absolute floor [s for event times; the same for the dimensionless numbers]: the event
+location tolerance, and room for round-off printed as e.g. 6.12e-17 instead of 0."""
 
-def test_reproduce_writes_report_figures_and_replays(tmp_path):
-    out = tmp_path / "results"
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    """One `avianid reproduce` run for the module (~100 s)."""
+    out = tmp_path_factory.mktemp("reproduce") / "results"
     r = run_cli("reproduce", "--out", str(out), "--quiet", "--max-frames", "40")
     assert r.returncode == 0, r.stderr[-3000:]
+    return out
+
+
+def test_reproduce_writes_report_figures_and_replays(reproduced):
+    out = reproduced
     for f in EXPECTED_FILES:
         assert (out / f).is_file(), f
     report = (out / "REPORT.md").read_text()
@@ -35,7 +55,43 @@ def test_reproduce_writes_report_figures_and_replays(tmp_path):
     # each row of the JSON is in the markdown table
     for row in rows:
         assert row["statement"] in report
-    # the issue-8 experiment is written whole, with its findings
+    # the joint-compliance experiment is written whole, with its findings
     doc = json.loads((out / "joint_compliance.json").read_text())
     assert {"inputs", "rigid", "joint_compliance", "articulated_foot", "findings"} <= set(doc["experiment"])
     assert doc["pd_convergence"]["runs"]
+
+
+def _split_numbers(text: str) -> tuple[list[str], list[float]]:
+    """``text``'s non-numeric pieces and its numbers, in order."""
+    return _NUMBER.split(text), [float(x) for x in _NUMBER.findall(text)]
+
+
+def _same_toolkit_text(got: str, want: str) -> bool:
+    words_got, nums_got = _split_numbers(got)
+    words_want, nums_want = _split_numbers(want)
+    if words_got != words_want or len(nums_got) != len(nums_want):
+        return False
+    return all(abs(a - b) <= max(REL_TOL * max(abs(a), abs(b)), ABS_TOL)
+               for a, b in zip(nums_got, nums_want, strict=True))
+
+
+def test_number_comparison_of_the_toolkit_strings():
+    assert _same_toolkit_text("[6.12e-17, 1]", "[0, 1]")
+    assert _same_toolkit_text("firm 0.09309 s", "firm 0.09309 s")
+    assert not _same_toolkit_text("firm 0.09310 s", "firm 0.09309 s")
+    assert not _same_toolkit_text("soft yes", "soft no")
+    assert not _same_toolkit_text("+12.9 %", "+12.9 % (x)")
+
+
+def test_report_json_equals_the_stored_baseline(reproduced):
+    rows = json.loads((reproduced / "report.json").read_text())["rows"]
+    base = json.loads(BASELINE.read_text())["rows"]
+    assert [(r["section"], r["statement"]) for r in rows] == [
+        (r["section"], r["statement"]) for r in base]
+    for got, want in zip(rows, base, strict=True):
+        where = f"{want['section']}: {want['statement']}"
+        assert set(got) == set(want), where
+        for key in ("paper", "agrees", "criterion"):
+            assert got[key] == want[key], f"{where}: {key}"
+        assert _same_toolkit_text(got["toolkit"], want["toolkit"]), (
+            f"{where}: toolkit {got['toolkit']!r}, baseline {want['toolkit']!r}")
