@@ -23,23 +23,13 @@ def print_json(obj) -> None:
 # ---- info / build-urdf ------------------------------------------------------------------
 def _cmd_info(args) -> int:
     from .jobs.model_info import model_info
+    from .jobs.summaries import format_model_info
 
     info = model_info(args.species)
     if args.json:
         print_json(info)
         return 0
-    a, b = info["body_semi_axes_m"]
-    print(f"{info['species']} ({info['scientific_name']}) from {info['source_file']}")
-    print(f"  mass {info['mass_kg']:g} kg; body {info['body_mass_kg']:.4g} kg with wings "
-          f"({info['wing_mass_kg_each']:.4g} kg per wing), spheroid a={a:.4g} m, b={b:.4g} m")
-    print("  body inertia about CoG (x, y, z) [kg m^2]: "
-          + ", ".join(f"{v:.4g}" for v in info["body_inertia_about_cog_kg_m2"]))
-    seg = info["segment_lengths_m"]
-    print("  leg segments [m]: " + ", ".join(f"{k} {v:.4g}" for k, v in seg.items()))
-    print(f"  L_max = {info['leg_length_max_m']:.4g} m ({info['leg_length_max_definition']})")
-    print(f"  joints ({len(info['joints'])}): {', '.join(info['joints'])}")
-    print(f"  nq: perch {info['nq_perch']}, ground {info['nq_ground']} (without wings: perch "
-          f"{info['nq_perch_no_wings']}, ground {info['nq_ground_no_wings']})")
+    print(format_model_info(info))
     return 0
 
 
@@ -137,27 +127,13 @@ def perch_options(args):
 
 def _cmd_perch(args) -> int:
     from .jobs.run import run_job
+    from .jobs.summaries import format_perch
 
     info = run_job(perch_options(args), out=args.out, figures=_figures).info
     if args.json:
         print_json(info)
         return 0
-    tag = "RECONSTRUCTED kinematics" if info["reconstructed"] else "kinematics"
-    print(f"perch take-off of {info['species']} ({tag}: {info['kinematics']})")
-    print(f"  toe-off time T = {info['toe_off_time_s']:g} s; figures over t/T <= "
-          f"{info['valid_region_t_over_T']} (the perch model ignores toe disengagement)")
-    print(f"  vertical force F_y/mg: min {info['min_vertical_force_over_weight']:.3f}, "
-          f"zero crossing at t/T = {info['vertical_force_zero_crossing_over_T']:.3f}, "
-          f"peak {info['peak_vertical_force_over_weight']:.3f}")
-    print(f"  horizontal force F_x turns negative at t/T = "
-          f"{info['horizontal_force_turns_negative_over_T']:.3f}")
-    print(f"  grip torque T/(m g L_max): min {info['min_grip_torque_normalised']:.3f}, "
-          f"peak {info['peak_grip_torque_normalised']:.3f} (positive nose-up)")
-    print(f"  window extension by the grip at t/T = 0.7: "
-          f"{info['window_extension_deg_at_disengagement']:.1f} deg")
-    if "wing_effect_peak_vertical_force" in info:
-        print(f"  wings: peak F_y {100 * info['wing_effect_peak_vertical_force']:+.1f} %, "
-              f"peak torque {100 * info['wing_effect_peak_grip_torque']:+.1f} %")
+    print(format_perch(info))
     if args.out:
         print(f"  wrote {args.out}/ (timeseries.csv, run.json, figures)")
     return 0
@@ -209,41 +185,15 @@ def ground_options(args, stiffness=None):
                          foot_damping=args.foot_damping, aero=bool(args.aero))
 
 
-def _when(x) -> str:
-    return "none" if x is None else f"{x:.4f} s"
-
-
 def _cmd_ground(args) -> int:
     from .jobs.run import run_job
+    from .jobs.summaries import format_ground
 
     info = run_job(ground_options(args), out=args.out, figures=_figures).info
     if args.json:
         print_json(info)
         return 0
-    tag = "RECONSTRUCTED kinematics" if info["reconstructed"] else "kinematics"
-    print(f"ground take-off of {info['species']} on {info['stiffness']} ground "
-          f"({info['stiffness_n_per_m']:g} N/m; {tag}: {info['kinematics']})")
-    if info["took_off"]:
-        print(f"  take-off at {info['take_off_time_s']:.4f} s: speed "
-              f"{info['take_off_speed_m_s']:.3f} m/s at {info['take_off_angle_deg']:.1f} deg; "
-              f"body pitch {info['body_pitch_at_take_off_deg']:.1f} deg, pitch rate "
-              f"{info['pitch_rate_at_take_off_deg_s']:.0f} deg/s")
-    else:
-        print("  no take-off before the end of the kinematics")
-    print(f"  rear toe off: {_when(info['rear_toe_off_time_s'])}; tipping onto the front toe: "
-          f"{_when(info['tipping_time_s'])}")
-    stutters = ", ".join(f"{x:.4f}" for x in info["stutter_times_s"])
-    print(f"  stutter: {('yes, at ' + stutters + ' s') if info['stutter'] else 'no'}")
-    print(f"  peak vertical force {info['peak_vertical_force_over_weight']:.2f} body weights; "
-          f"max slip {100 * info['max_slip_over_toe_length']:.2f} % of the toe length")
-    if info["actuation"] != "kinematic":
-        print(f"  joints {info['actuation_setting']}: tracking error RMS "
-              f"{info['tracking_rms_deg']:.3f} deg, max {info['tracking_max_deg']:.3f} deg")
-    if info["foot"] != "rigid":
-        print(f"  foot: {info['foot']} (passive hallux and interphalangeal joints, "
-              f"{info['foot_options']['stiffness_n_m_per_rad']:g} N m/rad)")
-    print(f"  {info['integrator']}: {info['dynamics_evaluations']} dynamics evaluations in "
-          f"{info['wall_time_s']:.3f} s")
+    print(format_ground(info))
     if args.out:
         print(f"  wrote {args.out}/ (timeseries.csv, run.json, figures)")
     return 0

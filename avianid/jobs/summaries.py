@@ -1,0 +1,92 @@
+"""The human summaries the ``avianid`` command prints, from a job's JSON ``info``."""
+
+from __future__ import annotations
+
+
+def _when(x) -> str:
+    return "none" if x is None else f"{x:.4f} s"
+
+
+def format_model_info(info: dict) -> str:
+    """``avianid info``'s text.
+
+    info: the dict :func:`avianid.jobs.model_info.model_info` returns.
+    """
+    lines: list[str] = []
+    add = lines.append
+    a, b = info["body_semi_axes_m"]
+    add(f"{info['species']} ({info['scientific_name']}) from {info['source_file']}")
+    add(f"  mass {info['mass_kg']:g} kg; body {info['body_mass_kg']:.4g} kg with wings "
+        f"({info['wing_mass_kg_each']:.4g} kg per wing), spheroid a={a:.4g} m, b={b:.4g} m")
+    add("  body inertia about CoG (x, y, z) [kg m^2]: "
+        + ", ".join(f"{v:.4g}" for v in info["body_inertia_about_cog_kg_m2"]))
+    seg = info["segment_lengths_m"]
+    add("  leg segments [m]: " + ", ".join(f"{k} {v:.4g}" for k, v in seg.items()))
+    add(f"  L_max = {info['leg_length_max_m']:.4g} m ({info['leg_length_max_definition']})")
+    add(f"  joints ({len(info['joints'])}): {', '.join(info['joints'])}")
+    add(f"  nq: perch {info['nq_perch']}, ground {info['nq_ground']} (without wings: perch "
+        f"{info['nq_perch_no_wings']}, ground {info['nq_ground_no_wings']})")
+    return "\n".join(lines)
+
+
+def format_perch(info: dict) -> str:
+    """``avianid perch``'s text.
+
+    info: a :class:`avianid.jobs.perch.PerchJob`'s ``info`` (its ``run.json``).
+    """
+    lines: list[str] = []
+    add = lines.append
+    tag = "RECONSTRUCTED kinematics" if info["reconstructed"] else "kinematics"
+    add(f"perch take-off of {info['species']} ({tag}: {info['kinematics']})")
+    add(f"  toe-off time T = {info['toe_off_time_s']:g} s; figures over t/T <= "
+        f"{info['valid_region_t_over_T']} (the perch model ignores toe disengagement)")
+    add(f"  vertical force F_y/mg: min {info['min_vertical_force_over_weight']:.3f}, "
+        f"zero crossing at t/T = {info['vertical_force_zero_crossing_over_T']:.3f}, "
+        f"peak {info['peak_vertical_force_over_weight']:.3f}")
+    add(f"  horizontal force F_x turns negative at t/T = "
+        f"{info['horizontal_force_turns_negative_over_T']:.3f}")
+    add(f"  grip torque T/(m g L_max): min {info['min_grip_torque_normalised']:.3f}, "
+        f"peak {info['peak_grip_torque_normalised']:.3f} (positive nose-up)")
+    add(f"  window extension by the grip at t/T = 0.7: "
+        f"{info['window_extension_deg_at_disengagement']:.1f} deg")
+    if "wing_effect_peak_vertical_force" in info:
+        add(f"  wings: peak F_y {100 * info['wing_effect_peak_vertical_force']:+.1f} %, "
+            f"peak torque {100 * info['wing_effect_peak_grip_torque']:+.1f} %")
+    return "\n".join(lines)
+
+
+def format_ground(info: dict) -> str:
+    """``avianid ground``'s text.
+
+    info: a :class:`avianid.jobs.ground.GroundJob`'s ``info`` (its ``run.json``).
+    """
+    lines: list[str] = []
+    add = lines.append
+    tag = "RECONSTRUCTED kinematics" if info["reconstructed"] else "kinematics"
+    add(f"ground take-off of {info['species']} on {info['stiffness']} ground "
+        f"({info['stiffness_n_per_m']:g} N/m; {tag}: {info['kinematics']})")
+    if info["took_off"]:
+        add(f"  take-off at {info['take_off_time_s']:.4f} s: speed "
+            f"{info['take_off_speed_m_s']:.3f} m/s at {info['take_off_angle_deg']:.1f} deg; "
+            f"body pitch {info['body_pitch_at_take_off_deg']:.1f} deg, pitch rate "
+            f"{info['pitch_rate_at_take_off_deg_s']:.0f} deg/s")
+    else:
+        add("  no take-off before the end of the kinematics")
+    add(f"  rear toe off: {_when(info['rear_toe_off_time_s'])}; tipping onto the front toe: "
+        f"{_when(info['tipping_time_s'])}")
+    stutters = ", ".join(f"{x:.4f}" for x in info["stutter_times_s"])
+    add(f"  stutter: {('yes, at ' + stutters + ' s') if info['stutter'] else 'no'}")
+    add(f"  peak vertical force {info['peak_vertical_force_over_weight']:.2f} body weights; "
+        f"max slip {100 * info['max_slip_over_toe_length']:.2f} % of the toe length")
+    if info["actuation"] != "kinematic":
+        add(f"  joints {info['actuation_setting']}: tracking error RMS "
+            f"{info['tracking_rms_deg']:.3f} deg, max {info['tracking_max_deg']:.3f} deg")
+    if info["foot"] != "rigid":
+        add(f"  foot: {info['foot']} (passive hallux and interphalangeal joints, "
+            f"{info['foot_options']['stiffness_n_m_per_rad']:g} N m/rad)")
+    add(f"  {info['integrator']}: {info['dynamics_evaluations']} dynamics evaluations in "
+        f"{info['wall_time_s']:.3f} s")
+    return "\n".join(lines)
+
+
+__all__ = ["format_ground", "format_model_info", "format_perch"]
