@@ -135,7 +135,7 @@ def test_ground_actuation_options_are_checked(tmp_path, args, words):
     assert not out.exists()
 
 
-def test_bench_json_has_the_issue_keys_and_consistent_figures():
+def test_bench_json_has_the_speed_keys_and_consistent_figures():
     """The measured figures are reported, not asserted: keys present, and internal
     consistency (speed-up = ratio of the walls; errors against the finer reference)."""
     r = run_cli("bench", "--json", "--no-sweep", "--repeats", "1")
@@ -148,7 +148,7 @@ def test_bench_json_has_the_issue_keys_and_consistent_figures():
     assert d["fast_speedup_vs_rk4"] == pytest.approx(d["rk4_wall_s"] / d["fast_wall_s"])
     g = d["ground"]
     assert d["rk4_us_per_evaluation"] == pytest.approx(1e6 * g["rk4_wall_s"] / g["rk4_dynamics_evaluations"])
-    # both integrators are accurate against RK4 at 2.5e-6 s (issue 5: 0.1 %, 0.1 deg)
+    # both integrators are accurate against RK4 at 2.5e-6 s (the accuracy target: 0.1 %, 0.1 deg)
     assert d["fast_take_off_speed_rel_error"] < 1e-3 and d["fast_take_off_angle_error_deg"] < 0.1
     assert set(d["dynamic"]) == {"pd_kp_1e4", "elastic_10_mgl", "articulated_foot"}
     assert abs(d["dynamic"]["pd_kp_1e4"]["take_off_speed_change"]) < 2e-3  # the paper's < 0.2 %
