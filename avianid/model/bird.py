@@ -152,7 +152,7 @@ def load_bird(species: str | Path | Morphology = "guinea_fowl", kind: str = "gro
     slenderness and a rigid foot by default, as in the paper).  ``foot="articulated"``
     gives the foot passive ``toe_hallux`` and ``toe_ip`` joints and a ``mid_toe`` contact
     frame; simulate it with passive joints for them
-    (:func:`avianid.simulate.engine.articulated_foot_joints`).
+    (:func:`avianid.simulate.articulated_foot_joints`).
     """
     morph = species if isinstance(species, Morphology) else load_species(species)
     variant = ModelVariant(wings=wings, massive_legs=massive_legs, slenderness=slenderness,

@@ -218,7 +218,7 @@ class ToyJumperMotion:
     (a = acceleration_m_s2, beta = direction_rad from the foot's x axis, alpha =
     angular_acceleration_rad_s2, nose-up positive).  Joint angles: ankle = direction of
     the leg (ankle to hip) from the foot's x axis, leg = leg length [m], hip = psi -
-    ankle.  Implements :class:`avianid.simulate.engine.PrescribedMotion`.
+    ankle.  Implements :class:`avianid.simulate.PrescribedMotion`.
     """
 
     body_start_m: tuple[float, float] = (0.0, 0.15)

@@ -68,7 +68,7 @@ def _motion(kinematics, cutoff_hz: float | None):
 
 
 def run_metrics(result, *, rigid=None) -> dict:
-    """The experiment's figures of one :class:`avianid.simulate.engine.SimulationResult` (module
+    """The experiment's figures of one :class:`avianid.simulate.SimulationResult` (module
     docstring); with ``rigid`` (the reference result) also the take-off changes."""
     s = result.summary
     weight = result.total_mass_kg * G

@@ -330,7 +330,7 @@ def modulation_study(motion_or_trial, bird, stiffness: str | float = "firm",
 
     ``motion_or_trial``: a JointMotion, a :class:`avianid.kinematics.trials.Trial` or a bundled trial
     name; ``bird``: its ground model; ``stiffness``: preset or N/m; ``settings``: a
-    :class:`avianid.simulate.engine.SimulationSettings` (default: the adaptive integrator).
+    :class:`avianid.simulate.SimulationSettings` (default: the adaptive integrator).
 
     Returns a JSON-ready dict: ``phases`` (:meth:`TmtPhases.to_dict`), ``early_phase_s``
     (the drop's descent [t_a, t0] of the original motion, the window of the early CoP;

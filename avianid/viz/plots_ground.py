@@ -39,9 +39,9 @@ __all__ = [
 
 
 def _simulation_result(result):
-    """Check that ``result`` is an ``avianid.simulate.engine.SimulationResult`` (imported here so
+    """Check that ``result`` is an ``avianid.simulate.SimulationResult`` (imported here so
     the figure functions for the other jobs do not need the simulator)."""
-    from ..simulate.engine import SimulationResult
+    from ..simulate import SimulationResult
 
     if not isinstance(result, SimulationResult):
         raise InputError(f"expected a SimulationResult, got {type(result).__name__}",
@@ -54,7 +54,7 @@ def plot_ground_jump(results: Mapping[str, Any], bird: BirdModel, *,
                      path: PathLike | None = None) -> Figure:
     """Figure 11: ground take-off time histories for several cases (e.g. stiffnesses).
 
-    ``results``: {label: ``avianid.simulate.engine.SimulationResult``}, in the order soft, firm,
+    ``results``: {label: ``avianid.simulate.SimulationResult``}, in the order soft, firm,
     hard (drawn blue, green, red); ``bird``: the model simulated (its mass and
     L_max = ``bird.morphology.leg_length_max_m``).  Time is t / T with T =
     ``toe_off_time_s`` for every case (the paper uses the experimental toe-off time), or
@@ -170,7 +170,7 @@ def plot_simulation_frames(result, bird: BirdModel, *, interval_s: float = 0.02,
                            max_frames: int = 12, path: PathLike | None = None) -> Figure:
     """Figure 10: frame strip of a ground simulation, frames ``interval_s`` apart (0.02 s).
 
-    ``result``: an ``avianid.simulate.engine.SimulationResult``; ``bird``: the simulated model.
+    ``result``: an ``avianid.simulate.SimulationResult``; ``bird``: the simulated model.
     Frames are the samples nearest to t_start + j interval_s (default from the first
     sample over the whole run, at most ``max_frames``).  The CoP is the result's
     ``cop_x`` (NaN in flight), the arrow a_G - g_vec, the windows from

@@ -1,6 +1,6 @@
 """The meshcat scene of a replay, and its self-contained static HTML (no server needed).
 
-:func:`draw_replay` draws a :class:`~avianid.viz.replay.ReplayData` into any meshcat
+:func:`draw_replay` draws a :class:`~avianid.jobs.replay.ReplayData` into any meshcat
 ``Visualizer`` and loads its animation: the bird (its URDF cylinder visuals, the body as
 the ellipsoid with semi-axes (a, b, b) about the geometric centre), and per frame the CoP
 (green triangle on the ground), the net acceleration R_P/m from the CoG (black arrow), the
@@ -44,6 +44,7 @@ import pinocchio as pin
 
 from ..conventions import G
 from ..errors import InputError
+from ..jobs.replay import ReplayData
 from ._meshcat import (
     Animation,
     AnimationClip,
@@ -52,7 +53,6 @@ from ._meshcat import (
     mg,
 )
 from .html_page import RecordingWindow
-from .replay import ReplayData
 
 ROOT = "avianid"
 """Name of the node (under /meshcat) that holds the whole replay."""

@@ -80,7 +80,7 @@ class LiveViewer:
     """A meshcat server on 127.0.0.1 (a child process) and a Visualizer connected to it.
 
     ``url``: the page to open in a browser on this machine.  ``show(replay)`` draws a
-    :class:`~avianid.viz.replay.ReplayData` and plays it; ``close()`` stops the server.
+    :class:`~avianid.jobs.replay.ReplayData` and plays it; ``close()`` stops the server.
     Use it as a context manager.  ``vis`` is the meshcat ``Visualizer`` for custom
     drawing.  ``startup_timeout_s``: how long to wait for the server to come up.
     """

@@ -7,7 +7,7 @@ meleagris*) with leg joint angles from Henry, Ellerby & Marsh (2005, J. Exp. Bio
 interpolated with a cubic spline.  Those 15 points are not published, and no digitised
 joint-angle series of the jump is available.  This script makes a joint-angle set *of the
 same form* (15 knots, Henry et al.'s included angles, interpolated by the toolkit with a
-not-a-knot cubic spline) whose forward contact simulation (``avianid.simulate.engine``: the
+not-a-knot cubic spline) whose forward contact simulation (``avianid.simulate``: the
 paper's ground model with massless legs, the whole 1.42 kg on the body, body inertia of a
 slenderness-2 spheroid, no wings) shows what the paper reports for its trial (section 4.1,
 figs. 10-11; see ``TARGETS``), and it documents how.  The data file it writes says so in

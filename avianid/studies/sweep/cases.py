@@ -142,7 +142,7 @@ def ground_options(params: Mapping[str, Any]):
 
 
 def ground_case_result(params: Mapping[str, Any]):
-    """The :class:`avianid.simulate.engine.SimulationResult` of one ground case.
+    """The :class:`avianid.simulate.SimulationResult` of one ground case.
 
     params: every ground parameter of the case.
     """
