@@ -1,4 +1,4 @@
-"""The articulated foot (GitHub issue 8): the URDF variant, its passive joints in the
+"""The articulated foot: the URDF variant, its passive joints in the
 simulator, its statics, the stiff limit and energy conservation.
 
 References: the rigid-foot model (the committed variant, run by the kinematic engine,

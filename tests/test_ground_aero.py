@@ -1,4 +1,4 @@
-"""Wing aerodynamics in the ground simulation (GitHub issue 7, item 4).
+"""Wing aerodynamics in the ground simulation.
 
 The blade-element forces enter the forward dynamics as Pinocchio external forces
 (``simulate(..., external_forces=...)``, ``run_ground(..., aero=...)``).  Checked here:

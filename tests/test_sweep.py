@@ -172,7 +172,7 @@ EXPECTED_BUNDLED = {
 
 @pytest.mark.parametrize("name", sorted(EXPECTED_BUNDLED))
 def test_bundled_specs_are_the_papers_studies(name):
-    # the paper's sensitivity studies are all bundled (others exist: modulation, issue 8)
+    # the paper's sensitivity studies are all bundled (others exist: modulation, joint compliance)
     assert set(EXPECTED_BUNDLED) <= set(sweep.bundled_specs())
     doc = _bundled_doc(name)
     # validate everything but the bundled trial, which may not be shipped yet

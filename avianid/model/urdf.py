@@ -8,7 +8,7 @@ The generated tree (frames and signs: ``avianid.conventions``)::
                                                                  │             ─elbow→ forearm ─wrist (2)→ hand
                                                                  └ right wing (mirrored axes)
 
-Articulated foot (``ModelVariant(foot="articulated")``, GitHub issue 8): the functional
+Articulated foot (``ModelVariant(foot="articulated")``): the functional
 foot as three segments joined by passive joints (their springs are simulation parameters,
 :class:`avianid.dynamics.actuation.PassiveJoint`)::
 
