@@ -258,8 +258,8 @@ def _cmd_reproduce(args) -> int:
 def build_parser() -> argparse.ArgumentParser:
     from .dynamics.actuation import ACTUATION_MODES
     from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M
-    from .jobs.ground import INTEGRATOR_CHOICES
     from .model.urdf import FOOT_MODELS
+    from .simulate import INTEGRATOR_CHOICES
 
     p = argparse.ArgumentParser(prog="avianid", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)

@@ -1,7 +1,6 @@
 """One run of one job (perch, ground) for every caller alike, and its result directory."""
 
 from .ground import (
-    INTEGRATOR_CHOICES,
     GroundJob,
     GroundOptions,
     GroundResult,
@@ -26,7 +25,6 @@ __all__ = [
     "GroundOptions",
     "GroundResult",
     "ground_job",
-    "INTEGRATOR_CHOICES",
     "LoadedResult",
     "load_result",
     "ModelOptions",

@@ -27,9 +27,6 @@ from .inputs import DEFAULT_SPECIES, ModelOptions, job_bird, job_trial
 if TYPE_CHECKING:
     from ..simulate import SimulationResult
 
-INTEGRATOR_CHOICES: tuple[str, ...] = ("rk4", "adaptive")
-"""The integrators a job can name (the CLI's ``--integrator`` choices); to be taken from the
-simulate layer's registry once it exports one."""
 
 
 def _nan_windows(n: int) -> StabilityWindows:
