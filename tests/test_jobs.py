@@ -8,8 +8,9 @@ import json
 import pytest
 
 from avianid.errors import InputError
-from avianid.jobs import INTEGRATOR_CHOICES, GroundOptions, ModelOptions, PerchOptions, perch_job
+from avianid.jobs import GroundOptions, ModelOptions, PerchOptions, perch_job
 from avianid.jobs.files import dumps
+from avianid.simulate import INTEGRATOR_CHOICES
 
 from .conftest import run_cli
 
