@@ -15,8 +15,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "avianid"
 MAX_MODULE_LINES = 650
@@ -72,7 +70,19 @@ def _long_modules() -> dict[str, int]:
     return lines
 
 
-@pytest.mark.xfail(strict=False, reason="the largest modules (simulate/engine.py, studies/sweep.py, "
-                   "kinematics/files.py, ...) are being split; this turns strict once they are")
 def test_no_module_exceeds_650_lines():
     assert _long_modules() == {}
+
+
+MAX_CLASS_LINES = 300
+
+
+def test_no_class_exceeds_300_lines():
+    import ast
+
+    long = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ClassDef) and node.end_lineno - node.lineno + 1 > MAX_CLASS_LINES:
+                long[f"{path.relative_to(ROOT).as_posix()}:{node.name}"] = node.end_lineno - node.lineno + 1
+    assert long == {}
