@@ -35,6 +35,25 @@ def repo_root() -> Path:
     return ROOT
 
 
+@pytest.fixture(scope="session")
+def reproduced(tmp_path_factory):
+    """One `avianid reproduce` run for the whole session (~100 s): (output directory, stdout)."""
+    out = tmp_path_factory.mktemp("reproduce") / "results"
+    r = run_cli("reproduce", "--out", str(out), "--quiet", "--max-frames", "40")
+    assert r.returncode == 0, r.stderr[-3000:]
+    return out, r.stdout
+
+
+@pytest.fixture(scope="session")
+def reproduced_report(reproduced):
+    return reproduced[0]
+
+
+@pytest.fixture(scope="session")
+def reproduced_stdout(reproduced):
+    return reproduced[1]
+
+
 def run_cli(*argv):
     """Run ``avianid`` in a subprocess; returns CompletedProcess (text)."""
     import subprocess

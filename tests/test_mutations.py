@@ -55,7 +55,7 @@ MUTANTS = (
     Mutant("friction constant 1e3 -> 5e2 N s/m", "avianid/dynamics/contact.py",
            "DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M = 1.0e3",
            "DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M = 5.0e2",
-           (CONSTANTS, CONTACT)),
+           (CONSTANTS, CONTACT, "tests/test_rk4_stability.py")),
     Mutant("contact damping rule on the whole mass per toe", "avianid/dynamics/contact.py",
            "c = critical_damping(self.stiffness_n_per_m, total_mass_kg / n_contacts)",
            "c = critical_damping(self.stiffness_n_per_m, total_mass_kg)",

@@ -5,9 +5,7 @@ report.json is the one stored before the package was layered (numbers to 1e-9)."
 import json
 import re
 
-import pytest
-
-from .conftest import ROOT, run_cli
+from .conftest import ROOT
 
 EXPECTED_FILES = [
     "REPORT.md", "report.json",
@@ -29,17 +27,8 @@ location tolerance, and room for round-off printed as e.g. 6.12e-17 instead of 0
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
 
-@pytest.fixture(scope="module")
-def reproduced(tmp_path_factory):
-    """One `avianid reproduce` run for the module (~100 s)."""
-    out = tmp_path_factory.mktemp("reproduce") / "results"
-    r = run_cli("reproduce", "--out", str(out), "--quiet", "--max-frames", "40")
-    assert r.returncode == 0, r.stderr[-3000:]
-    return out
-
-
-def test_reproduce_writes_report_figures_and_replays(reproduced):
-    out = reproduced
+def test_reproduce_writes_report_figures_and_replays(reproduced_report):
+    out = reproduced_report
     for f in EXPECTED_FILES:
         assert (out / f).is_file(), f
     report = (out / "REPORT.md").read_text()
@@ -83,8 +72,8 @@ def test_number_comparison_of_the_toolkit_strings():
     assert not _same_toolkit_text("+12.9 %", "+12.9 % (x)")
 
 
-def test_report_json_equals_the_stored_baseline(reproduced):
-    rows = json.loads((reproduced / "report.json").read_text())["rows"]
+def test_report_json_equals_the_stored_baseline(reproduced_report):
+    rows = json.loads((reproduced_report / "report.json").read_text())["rows"]
     base = json.loads(BASELINE.read_text())["rows"]
     assert [(r["section"], r["statement"]) for r in rows] == [
         (r["section"], r["statement"]) for r in base]

@@ -18,6 +18,12 @@ class Row:
     agrees: bool | None
     criterion: str = ""
 
+    def __post_init__(self) -> None:
+        # a verdict computed with numpy is a numpy bool, which `is True` does not match:
+        # store a plain bool so that every count of the report sees it
+        if self.agrees is not None:
+            object.__setattr__(self, "agrees", bool(self.agrees))
+
 
 @dataclass
 class Reproduction:
