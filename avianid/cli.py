@@ -54,7 +54,7 @@ def _cmd_stability_map(args) -> int:
     from .jobs.stability_map_files import stability_map_job
 
     smap = stability_map_job(args.y_ratio, args.torque_ratio, args.angles, out=args.out,
-                             figures=_figures)
+                             figures=_figures, force=args.force)
     if args.json:
         d = smap.to_dict()
         print_json({k: d[k] for k in ("angles_deg", "x_aft", "x_fore", "y_ratio", "torque_ratio")})
@@ -129,7 +129,7 @@ def _cmd_perch(args) -> int:
     from .jobs.run import run_job
     from .jobs.summaries import format_perch
 
-    info = run_job(perch_options(args), out=args.out, figures=_figures).info
+    info = run_job(perch_options(args), out=args.out, figures=_figures, force=args.force).info
     if args.json:
         print_json(info)
         return 0
@@ -189,7 +189,7 @@ def _cmd_ground(args) -> int:
     from .jobs.run import run_job
     from .jobs.summaries import format_ground
 
-    info = run_job(ground_options(args), out=args.out, figures=_figures).info
+    info = run_job(ground_options(args), out=args.out, figures=_figures, force=args.force).info
     if args.json:
         print_json(info)
         return 0
@@ -246,13 +246,18 @@ def _cmd_reproduce(args) -> int:
     from .studies.reproduce_files import write_reproduction
 
     t0 = time.perf_counter()
-    rep = write_reproduction(args.out, max_frames=args.max_frames, progress=not args.quiet)
+    rep = write_reproduction(args.out, max_frames=args.max_frames, progress=not args.quiet,
+                             force=args.force)
     n_ok = sum(r.agrees is True for r in rep.rows)
     n_no = sum(r.agrees is False for r in rep.rows)
     print(f"avianid reproduce: {n_ok} of {len(rep.rows)} paper statements agree, {n_no} do not "
           f"(kinematics are reconstructions); {time.perf_counter() - t0:.1f} s")
     print(f"  wrote {args.out}/REPORT.md, figures/, csv/, replays/")
     return 0
+
+
+_FORCE_HELP = ("replace --out even when it exists and is not an avianid result (it is "
+               "always replaced whole, never merged)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -282,6 +287,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="acceleration angles [deg], comma-separated (default 1..90)")
     s.add_argument("--json", action="store_true")
     s.add_argument("--out", help="directory for CSV, JSON and the figure")
+    s.add_argument("--force", action="store_true", help=_FORCE_HELP)
     s.set_defaults(func=_cmd_stability_map)
 
     s = sub.add_parser("kinematics", help="check a kinematics file (and convert it to .mot)")
@@ -322,6 +328,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="shift the body CoG forward along the body axis [m]")
         s.add_argument("--json", action="store_true")
         s.add_argument("--out", help="directory for timeseries.csv, run.json and figures")
+        s.add_argument("--force", action="store_true", help=_FORCE_HELP)
 
     s = sub.add_parser("perch", help="perch take-off: gripping force and torque by inverse "
                        "dynamics, CoP, stability windows")
@@ -382,6 +389,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("reproduce", help="the whole paper on the bundled data: figures, CSV, "
                        "HTML replays and REPORT.md (the main job)")
     s.add_argument("--out", default="avianid-results", help="output directory")
+    s.add_argument("--force", action="store_true", help=_FORCE_HELP)
     s.add_argument("--max-frames", type=int, default=120, help="frames per HTML replay")
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=_cmd_reproduce)

@@ -19,7 +19,7 @@ from avianid.jobs import (
     perch_job,
     write_result,
 )
-from avianid.jobs.files import dumps
+from avianid.jobs.files import COMPLETE_MARKER, dumps
 from avianid.jobs.replay import ReplayData, replay_columns, replay_from_columns
 from avianid.jobs.result_dir import job_columns, job_replay
 
@@ -109,7 +109,13 @@ def test_a_failing_figure_writes_nothing(jobs, tmp_path):
     assert not list(tmp_path.glob(".never*"))
 
 
+def _marked(written, tmp_path):
+    """``tmp_path`` passes the completion-marker check (its files are the test's)."""
+    (tmp_path / COMPLETE_MARKER).write_bytes((written["perch"][0] / COMPLETE_MARKER).read_bytes())
+
+
 def test_missing_files_are_named(written, tmp_path):
+    _marked(written, tmp_path)
     with pytest.raises(InputError, match="run.json.*not an avianid result directory"):
         load_result(tmp_path)
     (tmp_path / "run.json").write_text((written["perch"][0] / "run.json").read_text())
@@ -126,6 +132,7 @@ def test_missing_files_are_named(written, tmp_path):
      ("run.json", "legs")),
 ])
 def test_invalid_run_json_is_named(written, tmp_path, text, words):
+    _marked(written, tmp_path)
     (tmp_path / "timeseries.csv").write_text((written["perch"][0] / "timeseries.csv").read_text())
     (tmp_path / "run.json").write_text(text)
     with pytest.raises(InputError) as err:
@@ -135,6 +142,7 @@ def test_invalid_run_json_is_named(written, tmp_path, text, words):
 
 
 def test_invalid_timeseries_is_named(written, tmp_path):
+    _marked(written, tmp_path)
     (tmp_path / "run.json").write_text((written["perch"][0] / "run.json").read_text())
     (tmp_path / "timeseries.csv").write_text("t_s,fx_n\n0,abc\n")
     with pytest.raises(InputError, match="timeseries.csv.*not a numeric table"):

@@ -1,43 +1,266 @@
-"""Result files: atomic (staged) output directories, CSV columns and JSON, written and read.
+"""Result files: atomic output directories, CSV columns and JSON, written and read.
 
-A job writes into a fresh staging directory beside the target; only when every file is
-written are they moved into the target directory.  A failure part-way leaves the target
-as it was (no half-written results).
+An output directory (``--out``) is replaced whole and atomically:
+
+* the run takes an advisory lock (``fcntl.flock``) on ``.NAME.avianid-lock`` beside the
+  target ``NAME``; a second run into the same directory fails at once with one line (it
+  does not wait).  The OS drops the lock when the process dies, however it dies;
+* under the lock it first clears what a dead run left: staging folders are deleted, and a
+  backup (the old directory, set aside during a swap) is renamed back when the target is
+  missing, or deleted when the target is the complete new result;
+* the result is built in ``.NAME.staging-PID-XXXX`` in the same parent folder, the
+  completion marker ``.avianid-complete`` (the job, the format version, the file list) is
+  written last, then ``NAME`` is renamed to ``.NAME.backup-PID``, the staging folder is
+  renamed to ``NAME`` and the backup deleted.  Nothing is merged: the old directory's files
+  do not survive beside the new ones;
+* an existing directory that is neither empty nor a complete avianid result (no marker) is
+  refused unless ``force``.
+
+Killed at any moment, the target is the old directory or the complete new one, or (killed
+between the two renames) missing with the old one intact under the backup name; the next
+run into it restores or deletes the backup and removes the staging folders.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import math
 import os
+import re
 import shutil
+import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError
 
+COMPLETE_MARKER = ".avianid-complete"
+"""The file written last into a result directory; without it the directory is not a result."""
+RESULT_FORMAT = "avianid-result"
+RESULT_FORMAT_VERSION = 1
+_PAUSE_ENV = "AVIANID_TEST_PAUSE_AT"
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _test_pause(point: str) -> None:
+    """Test hook: with ``AVIANID_TEST_PAUSE_AT=point[,point...]`` say so on stderr and sleep,
+    so that a test can kill the process at exactly this point of writing an output."""
+    if point in os.environ.get(_PAUSE_ENV, "").split(","):
+        print(f"AVIANID_TEST_PAUSED {point}", file=sys.stderr, flush=True)
+        time.sleep(600)
+
+
+def read_marker(result_dir: str | Path) -> dict | None:
+    """The completion marker of ``result_dir`` (a dict with ``format``, ``version``, ``job``,
+    ``files``), or None when the directory is not a complete avianid result."""
+    try:
+        doc = json.loads((Path(result_dir) / COMPLETE_MARKER).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None
+    if not isinstance(doc, dict) or doc.get("format") != RESULT_FORMAT:
+        return None
+    return doc
+
+
+def _target(out_dir: str | Path) -> Path:
+    out = Path(os.path.abspath(out_dir))
+    if out.name in ("", ".", ".."):
+        raise InputError("not a directory name to write into; give a new or result directory",
+                         source=str(out_dir))
+    return out
+
+
+def _side(out: Path, kind: str) -> re.Pattern:
+    return re.compile(rf"\.{re.escape(out.name)}\.{kind}-(\d+)(-[A-Za-z0-9_]+)?")
+
+
+def check_output(out_dir: str | Path, *, force: bool = False) -> Path:
+    """Refuse, before any work, an ``--out`` that cannot be written or must not be replaced,
+    or that another run is writing now (:func:`staged_output` checks again, under the lock).
+
+    out_dir: the output directory.
+    force: replace an existing directory that is not an avianid result.
+    Returns the absolute target.  Raises :class:`avianid.errors.InputError` with one line.
+    """
+    out = _check_target(out_dir, force)
+    if _lock_held(out):
+        raise InputError(_BUSY, source=str(out_dir))
+    return out
+
+
+def _check_target(out_dir: str | Path, force: bool) -> Path:
+    out = _target(out_dir)
+    src = str(out_dir)
+    if out.is_symlink():
+        raise InputError(f"is a symbolic link (to {os.readlink(out)}); give the directory "
+                         "itself or a new one as --out", source=src)
+    for parent in reversed(out.parents):
+        if parent.exists() and not parent.is_dir():
+            raise InputError(f"{parent} is a file, not a folder; choose another --out",
+                             source=src)
+    if not out.exists():
+        return out
+    if not out.is_dir():
+        raise InputError("exists and is not a directory; remove it or choose another --out",
+                         source=src)
+    if read_marker(out) is None and not force:
+        try:
+            empty = not any(out.iterdir())
+        except OSError as err:
+            raise InputError(f"cannot read it ({err.strerror}); choose another --out",
+                             source=src) from err
+        if not empty:
+            raise InputError(f"exists and is not an avianid result (no {COMPLETE_MARKER}); "
+                             "the new result would replace it whole: remove it, choose another "
+                             "--out, or pass --force", source=src)
+    return out
+
+
+def _lock_path(out: Path) -> Path:
+    return out.parent / f".{out.name}.avianid-lock"
+
+
+_BUSY = "another avianid run is writing this directory; wait for it to finish or choose another --out"
+
+
+def _lock_held(out: Path) -> bool:
+    """Whether a live run holds the lock of ``out`` now (a probe; creates no file)."""
+    import fcntl
+
+    try:
+        fh = open(_lock_path(out))  # noqa: SIM115 - closed below
+    except OSError:
+        return False  # no lock file: no run is writing
+    with fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+    return False
+
 
 @contextlib.contextmanager
-def staged_output(out_dir: str | Path):
-    """Yield a staging directory; on success move its files into ``out_dir``."""
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise InputError("exists and is not a directory", source=str(out))
-    out.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-", dir=out.parent))
+def _locked(out: Path):
+    """Hold the exclusive lock of target ``out``; fail at once when another run holds it."""
+    import fcntl
+
+    lock = _lock_path(out)
+    while True:
+        try:
+            fh = open(lock, "a")  # noqa: SIM115 - held until the swap is done
+        except OSError as err:
+            raise InputError(f"cannot write in {out.parent} ({err.strerror}); choose another "
+                             "--out", source=str(out)) from err
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError as err:
+            fh.close()
+            raise InputError(_BUSY, source=str(out)) from err
+        # the holder before us may have deleted the lock file after we opened it
+        with contextlib.suppress(OSError):
+            if os.stat(lock).st_ino == os.fstat(fh.fileno()).st_ino:
+                break
+        fh.close()
     try:
-        yield stage
-        out.mkdir(parents=True, exist_ok=True)
-        for item in sorted(stage.rglob("*")):
-            if item.is_file():
-                dest = out / item.relative_to(stage)
-                dest.parent.mkdir(parents=True, exist_ok=True)
-                os.replace(item, dest)
+        yield
     finally:
-        shutil.rmtree(stage, ignore_errors=True)
+        with contextlib.suppress(OSError):
+            os.unlink(lock)
+        fh.close()
+
+
+def _recover(out: Path) -> None:
+    """Clear what dead runs left beside ``out`` (call with the lock held: no live run
+    writes it, so every staging or backup folder of ``out`` is a dead run's)."""
+    staging, backup = _side(out, "staging"), _side(out, "backup")
+    for item in sorted(out.parent.iterdir()):
+        if staging.fullmatch(item.name):
+            shutil.rmtree(item, ignore_errors=True)
+        elif backup.fullmatch(item.name):
+            if not out.exists() and not out.is_symlink():
+                os.rename(item, out)  # killed between the two renames: the old one back
+            elif read_marker(out) is not None:
+                shutil.rmtree(item, ignore_errors=True)  # killed after the swap
+
+
+def _swap_in(stage: Path, out: Path) -> None:
+    if not out.exists():
+        os.rename(stage, out)
+        return
+    backup = out.parent / f".{out.name}.backup-{os.getpid()}"
+    os.rename(out, backup)
+    try:
+        _test_pause("swap")
+        os.rename(stage, out)
+    except BaseException:
+        os.rename(backup, out)
+        raise
+    _test_pause("swapped")
+    shutil.rmtree(backup, ignore_errors=True)
+
+
+def _fsync_dir(path: Path) -> None:
+    with contextlib.suppress(OSError):
+        fd = os.open(path, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+@contextlib.contextmanager
+def staged_output(out_dir: str | Path, *, job: str, force: bool = False):
+    """Yield an empty staging directory; on success it replaces ``out_dir`` whole.
+
+    out_dir: the output directory (see the module docstring for the guarantees).
+    job: the job's name, recorded in the completion marker.
+    force: replace an existing directory that is not an avianid result.
+    On any exception the staging directory is deleted and ``out_dir`` is untouched.
+    """
+    out = _check_target(out_dir, force)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError(f"cannot create {out.parent} ({err.strerror}); choose another --out",
+                         source=str(out_dir)) from err
+    with _locked(out):
+        _recover(out)
+        _check_target(out_dir, force)  # again: it may have changed while we computed
+        stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-{os.getpid()}-",
+                                      dir=out.parent))
+        try:
+            os.chmod(stage, 0o777 & ~_umask())  # mkdtemp's 0700 would become the result's
+            yield stage
+            _test_pause("staged")
+            files = sorted(str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file())
+            marker = {"format": RESULT_FORMAT, "version": RESULT_FORMAT_VERSION, "job": job,
+                      "files": files}
+            with open(stage / COMPLETE_MARKER, "w", encoding="utf-8", newline="\n") as fh:
+                fh.write(json.dumps(marker, indent=1) + "\n")
+                fh.flush()
+                os.fsync(fh.fileno())
+            _test_pause("marked")
+            try:
+                _swap_in(stage, out)
+            except OSError as err:
+                if err.errno in (errno.ENOTEMPTY, errno.EEXIST):
+                    raise InputError("appeared while the result was being written; run "
+                                     "again", source=str(out_dir)) from err
+                raise InputError(f"cannot replace it ({err.strerror})",
+                                 source=str(out_dir)) from err
+            _fsync_dir(out.parent)
+        finally:
+            shutil.rmtree(stage, ignore_errors=True)
 
 
 def write_csv(path: str | Path, columns: dict[str, np.ndarray], *, header_lines=(),

@@ -1,6 +1,7 @@
 """A job's result directory, the one writer and the one reader of it.
 
-``write_result(out, job)`` writes, all-or-nothing (:func:`avianid.jobs.files.staged_output`):
+``write_result(out, job)`` writes, replacing ``out`` whole and atomically
+(:func:`avianid.jobs.files.staged_output`; the completion marker ``.avianid-complete`` last):
 
 * ``timeseries.csv``: the job's table (:mod:`avianid.jobs.tables`) and the replay columns
   (:func:`avianid.jobs.replay.replay_columns`), 9 significant digits;
@@ -8,8 +9,8 @@
 * the job's figures, through a ``figures`` callable given by the caller (the figures live
   in the leaf :mod:`avianid.viz`, above this layer).
 
-``load_result(dir)`` reads it back: the info, the columns, the bird model rebuilt from the
-info's species and model options, and the replay.
+``load_result(dir)`` reads it back, only when complete (with the marker): the info, the
+columns, the bird model rebuilt from the info's species and model options, and the replay.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.bird import BirdModel
-from .files import read_csv_columns, staged_output, write_csv, write_json
+from .files import COMPLETE_MARKER, read_csv_columns, read_marker, staged_output, write_csv, write_json
 from .ground import GroundJob
 from .inputs import ModelOptions, job_bird
 from .perch import PerchJob
@@ -82,17 +83,18 @@ def job_figures(job: PerchJob | GroundJob) -> dict:
 
 
 def write_result(out: str | Path, job: PerchJob | GroundJob, *,
-                 figures: FiguresWriter | None = None) -> Path:
-    """Write ``job``'s result directory ``out``, all-or-nothing; returns ``out``.
+                 figures: FiguresWriter | None = None, force: bool = False) -> Path:
+    """Write ``job``'s result directory ``out``, replacing it whole; returns ``out``.
 
-    out: the result directory (created or updated; untouched when anything fails).
+    out: the result directory (created or replaced atomically; untouched when anything fails).
     job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
     figures: ``figures(job_name, stage_dir, **results)`` writing the figures into the
         staging directory; None: no figures.
+    force: replace an existing ``out`` that is not an avianid result (else refused).
     """
     info = job.info
     name = info["job"]
-    with staged_output(out) as stage:
+    with staged_output(out, job=name, force=force) as stage:
         cols = dict(job_columns(job))
         cols.update(replay_columns(job_replay(job)))
         write_csv(stage / TIMESERIES_FILE, cols,
@@ -156,10 +158,20 @@ def _read_info(path: Path) -> dict:
 def load_result(result_dir: str | Path) -> LoadedResult:
     """Read a result directory written by :func:`write_result` (``avianid perch|ground --out``).
 
-    result_dir: the directory holding ``run.json`` and ``timeseries.csv``.
+    result_dir: the directory holding ``run.json``, ``timeseries.csv`` and the completion
+        marker ``.avianid-complete``.
     Raises :class:`avianid.errors.InputError` naming the file when one is missing or invalid.
     """
     d = Path(result_dir)
+    marker = read_marker(d)
+    if marker is None:
+        raise InputError(f"not a complete avianid result: no valid {COMPLETE_MARKER} (an "
+                         "unfinished run, or not an avianid result directory; write one with "
+                         "`avianid perch --out DIR` or `avianid ground --out DIR`)", source=str(d))
+    if marker.get("job") not in ("perch", "ground"):
+        raise InputError(f"a complete avianid {marker.get('job')} result, not a perch or "
+                         "ground one; give the --out directory of `avianid perch` or "
+                         "`avianid ground`", source=str(d))
     run, ts = d / RUN_FILE, d / TIMESERIES_FILE
     for p in (run, ts):
         if not p.is_file():

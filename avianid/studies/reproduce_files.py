@@ -1,24 +1,27 @@
 """``avianid reproduce``'s output directory: figures, CSV tables, HTML replays, report.json
-and REPORT.md, written all-or-nothing from one :func:`avianid.studies.reproduce.run_reproduction`."""
+and REPORT.md, from one :func:`avianid.studies.reproduce.run_reproduction`, written
+atomically (:func:`avianid.jobs.files.staged_output`)."""
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
-from ..jobs.files import staged_output, write_csv, write_json
+from ..jobs.files import check_output, staged_output, write_csv, write_json
 from ..jobs.replay import replay_from_reactions, replay_from_simulation
 from ..jobs.tables import ground_columns, perch_columns
 from .reproduce import Reproduction, report_markdown, run_reproduction
 
 
 def write_reproduction(out: str | Path, *, max_frames: int = 120,
-                       progress: bool = True) -> Reproduction:
+                       progress: bool = True, force: bool = False) -> Reproduction:
     """Reproduce the paper on the bundled data and write everything into ``out``.
 
-    out: the output directory (untouched when anything fails).
+    out: the output directory, replaced whole (untouched when anything fails).
     max_frames: frames per HTML replay.
     progress: print a progress bar on stderr.
+    force: replace an existing ``out`` that is not an avianid result (else refused before
+        the work starts).
     Returns the :class:`avianid.studies.reproduce.Reproduction` (its ``timings_s`` gain
     the file-writing time).
     """
@@ -26,10 +29,11 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
     from ..viz.compliance import plot_joint_compliance
     from ..viz.jobs import figures_for_job
 
+    check_output(out, force=force)
     t0 = time.perf_counter()
     rep = run_reproduction(progress=progress)
     files: list[str] = []
-    with staged_output(out) as stage:
+    with staged_output(out, job="reproduce", force=force) as stage:
         def rel(paths):
             files.extend(str(p.relative_to(stage)) for p in paths)
 

@@ -8,6 +8,12 @@ pinned to 127.0.0.1; :class:`LiveViewer` starts it as a child process
 (``python -m avianid.viz.server``), connects a meshcat ``Visualizer`` to it and stops it
 on :meth:`LiveViewer.close` (or at interpreter exit).
 
+The server also exits when its parent dies, however it dies (SIGKILL, SIGTERM, SIGHUP, a
+crash): the parent holds the write end of a pipe on the server's stdin and never writes;
+the kernel closes it when the parent dies, and the server exits on end-of-file.  A pipe,
+not ``PR_SET_PDEATHSIG``: that fires when the *thread* that started the child ends, and it
+is Linux-only.
+
 Usage (a script or a notebook)::
 
     with LiveViewer() as viewer:
@@ -55,8 +61,25 @@ def _loopback_bridge():
     return LoopbackBridge(zmq_url=None, host=LOOPBACK)
 
 
-def main() -> None:
-    """Run the loopback meshcat server; prints ``zmq_url=...`` and ``web_url=...``."""
+_EXIT_WITH_STDIN = "--exit-at-stdin-eof"
+
+
+def _exit_at_eof(stream) -> None:
+    """Block until ``stream`` reaches end-of-file (the parent closed it or died), then exit."""
+    while stream.read(65536):
+        pass
+    os._exit(0)  # the bridge's event loop would otherwise keep the process alive
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Run the loopback meshcat server; prints ``zmq_url=...`` and ``web_url=...``.
+
+    argv: ``["--exit-at-stdin-eof"]``: exit when stdin closes (how :class:`LiveViewer`
+    ties the server's life to its own); default ``sys.argv[1:]``.
+    """
+    argv = sys.argv[1:] if argv is None else argv
+    if _EXIT_WITH_STDIN in argv:
+        threading.Thread(target=_exit_at_eof, args=(sys.stdin.buffer,), daemon=True).start()
     bridge = _loopback_bridge()
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
@@ -67,6 +90,8 @@ def main() -> None:
 
 
 def _stop(proc: subprocess.Popen) -> None:
+    with contextlib.suppress(OSError):
+        proc.stdin.close()  # the server exits at end-of-file; terminate() in case it hangs
     if proc.poll() is None:
         proc.terminate()
         try:
@@ -95,8 +120,9 @@ class LiveViewer:
         env["PYTHONPATH"] = os.pathsep.join(
             p for p in (package_parent, env.get("PYTHONPATH", "")) if p)
         self._proc = subprocess.Popen(
-            [sys.executable, "-u", "-m", "avianid.viz.server"],
-            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+            [sys.executable, "-u", "-m", "avianid.viz.server", _EXIT_WITH_STDIN],
+            stdin=subprocess.PIPE,  # never written: closed by the OS when we die
+            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
             env=env, start_new_session=True)  # a notebook interrupt must not kill it
         self._finalizer = weakref.finalize(self, _stop, self._proc)
         lines: queue.Queue = queue.Queue()
