@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -23,6 +24,10 @@ from avianid.jobs.files import COMPLETE_MARKER, read_marker, staged_output
 ROOT = Path(__file__).resolve().parents[1]
 PAUSE_TIMEOUT_S = 300.0
 """How long a subprocess may take to reach a pause point (a loaded machine); not asserted."""
+
+
+RUN_S: dict[str, float] = {}
+"""Measured duration of one run [s] (the template's)."""
 
 
 # ------------------------------------------------------------------------------ helpers
@@ -211,8 +216,10 @@ def test_load_result_and_replay_refuse_a_directory_without_the_marker(perch_resu
 @pytest.fixture(scope="module")
 def old_map(tmp_path_factory):
     out = tmp_path_factory.mktemp("template") / "map"
+    t0 = time.monotonic()
     r = run(map_cmd(out, [10.0]))
     assert r.returncode == 0, r.stderr
+    RUN_S["stability-map"] = time.monotonic() - t0  # how long a run takes here: aims kills
     return out
 
 
@@ -249,15 +256,16 @@ def test_sigkill_at_every_stage_of_the_write_leaves_old_or_new_and_no_debris(old
     assert is_complete_map(out, [45.0]) and debris(tmp_path, "map") == []
 
 
-@pytest.mark.parametrize("delay_s", [0.3, 1.5, 3.0, 5.0])
-def test_sigkill_at_an_arbitrary_moment_leaves_old_or_new(old_map, tmp_path, delay_s):
+@pytest.mark.parametrize("fraction", [0.5, 0.85, 0.95, 1.0])
+def test_sigkill_at_an_arbitrary_moment_leaves_old_or_new(old_map, tmp_path, fraction):
+    """Killed at a fraction of a typical run's duration (late: the writing is at the end)."""
     out = tmp_path / "map"
     subprocess.run(["cp", "-a", str(old_map), str(out)], check=True)
     old = snapshot(out)
     proc = subprocess.Popen(map_cmd(out, [33.0]), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, env=_env(), cwd=ROOT)
     try:
-        proc.wait(timeout=delay_s)
+        proc.wait(timeout=fraction * RUN_S["stability-map"])
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait()
