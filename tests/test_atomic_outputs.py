@@ -183,6 +183,8 @@ def test_a_dead_runs_backup_is_restored_and_its_staging_removed(tmp_path):
     (tmp_path / ".r.staging-999999-abc_12").mkdir()
     (tmp_path / ".r.staging-999999-abc_12" / "a.csv").write_text("half")
     (tmp_path / ".r.staging-1.staging-2-x").mkdir()  # another target's name: not touched
+    with pytest.raises(InputError, match=r"died; the previous result is in .*\.r\.backup-999999"):
+        load_result(out)
     with pytest.raises(RuntimeError), staged_output(out, job="test"):
         raise RuntimeError("this run fails too")
     assert snapshot(out) == old

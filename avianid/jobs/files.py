@@ -98,6 +98,16 @@ def check_output(out_dir: str | Path, *, force: bool = False) -> Path:
     return out
 
 
+def interrupted_backup(out_dir: str | Path) -> Path | None:
+    """The old directory a dead run set aside while swapping ``out_dir`` (then missing), or
+    None.  The next run that writes ``out_dir`` renames it back."""
+    out = _target(out_dir)
+    if out.exists() or not out.parent.is_dir():
+        return None
+    backup = _side(out, "backup")
+    return next((p for p in sorted(out.parent.iterdir()) if backup.fullmatch(p.name)), None)
+
+
 def _check_target(out_dir: str | Path, force: bool) -> Path:
     out = _target(out_dir)
     src = str(out_dir)

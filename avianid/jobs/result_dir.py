@@ -24,7 +24,15 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.bird import BirdModel
-from .files import COMPLETE_MARKER, read_csv_columns, read_marker, staged_output, write_csv, write_json
+from .files import (
+    COMPLETE_MARKER,
+    interrupted_backup,
+    read_csv_columns,
+    read_marker,
+    staged_output,
+    write_csv,
+    write_json,
+)
 from .ground import GroundJob
 from .inputs import ModelOptions, job_bird
 from .perch import PerchJob
@@ -163,6 +171,11 @@ def load_result(result_dir: str | Path) -> LoadedResult:
     Raises :class:`avianid.errors.InputError` naming the file when one is missing or invalid.
     """
     d = Path(result_dir)
+    backup = interrupted_backup(d)
+    if backup is not None:
+        raise InputError(f"missing: a run that replaced it died; the previous result is in "
+                         f"{backup} (rename it back, or the next --out run into it will)",
+                         source=str(d))
     marker = read_marker(d)
     if marker is None:
         raise InputError(f"not a complete avianid result: no valid {COMPLETE_MARKER} (an "
