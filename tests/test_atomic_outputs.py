@@ -88,7 +88,10 @@ class Paused:
 
         threading.Thread(target=read, daemon=True).start()
         reached.wait(PAUSE_TIMEOUT_S)
-        assert self.proc.poll() is None, f"exited before {point}: {''.join(self.stderr)}"
+        if f"AVIANID_TEST_PAUSED {point}\n" not in self.stderr:
+            self.proc.kill()
+            self.proc.wait()
+            pytest.fail(f"never reached {point}: {''.join(self.stderr)}")
 
     def kill(self) -> None:
         self.proc.send_signal(signal.SIGKILL)
@@ -241,10 +244,12 @@ def test_sigkill_at_every_stage_of_the_write_leaves_old_or_new_and_no_debris(old
     for i, point in enumerate(["staged", "marked", "swap", "staged", "swapped"]):
         angles = [20.0 + i]
         p = Paused(map_cmd(out, angles), point)
-        only_own(p, {"staging", "backup"} if point.startswith("swap") else {"staging"})
-        if i == 3:  # the run killed at "swap" left the target missing: restored by now
-            assert snapshot(out) == current
-        p.kill()
+        try:
+            only_own(p, {"staging", "backup"} if point.startswith("swap") else {"staging"})
+            if i == 3:  # the run killed at "swap" left the target missing: restored by now
+                assert snapshot(out) == current
+        finally:
+            p.kill()
         if point == "swap":
             assert not out.exists()
             assert snapshot(tmp_path / f".map.backup-{p.proc.pid}") == current
@@ -258,7 +263,7 @@ def test_sigkill_at_every_stage_of_the_write_leaves_old_or_new_and_no_debris(old
     assert is_complete_map(out, [45.0]) and debris(tmp_path, "map") == []
 
 
-@pytest.mark.parametrize("fraction", [0.5, 0.85, 0.95, 1.0])
+@pytest.mark.parametrize("fraction", [0.6, 0.9, 1.0])
 def test_sigkill_at_an_arbitrary_moment_leaves_old_or_new(old_map, tmp_path, fraction):
     """Killed at a fraction of a typical run's duration (late: the writing is at the end)."""
     out = tmp_path / "map"

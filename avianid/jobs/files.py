@@ -229,11 +229,11 @@ def _fsync_dir(path: Path) -> None:
 
 
 @contextlib.contextmanager
-def staged_output(out_dir: str | Path, *, job: str, force: bool = False):
+def staged_output(out_dir: str | Path, *, job: str = "output", force: bool = False):
     """Yield an empty staging directory; on success it replaces ``out_dir`` whole.
 
     out_dir: the output directory (see the module docstring for the guarantees).
-    job: the job's name, recorded in the completion marker.
+    job: the job's name, recorded in the completion marker (``perch``, ``reproduce``, ...).
     force: replace an existing directory that is not an avianid result.
     On any exception the staging directory is deleted and ``out_dir`` is untouched.
     """
