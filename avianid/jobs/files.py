@@ -143,6 +143,9 @@ def _lock_path(out: Path) -> Path:
 _BUSY = "another avianid run is writing this directory; wait for it to finish or choose another --out"
 
 
+_LOCK_TRIES = 20
+
+
 def _lock_held(out: Path) -> bool:
     """Whether a live run holds the lock of ``out`` now (a probe; creates no file)."""
     import fcntl
@@ -171,11 +174,15 @@ def _locked(out: Path):
         except OSError as err:
             raise InputError(f"cannot write in {out.parent} ({err.strerror}); choose another "
                              "--out", source=str(out)) from err
-        try:
-            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError as err:
-            fh.close()
-            raise InputError(_BUSY, source=str(out)) from err
+        for attempt in range(_LOCK_TRIES):
+            try:
+                fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError as err:
+                if attempt == _LOCK_TRIES - 1:
+                    fh.close()
+                    raise InputError(_BUSY, source=str(out)) from err
+                time.sleep(0.05)  # a probe (:func:`check_output`) holds it for microseconds
         # the holder before us may have deleted the lock file after we opened it
         with contextlib.suppress(OSError):
             if os.stat(lock).st_ino == os.fstat(fh.fileno()).st_ino:
