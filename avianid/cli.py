@@ -9,9 +9,65 @@ directory that is moved into place only when complete).
 from __future__ import annotations
 
 import argparse
+import math
+import re
 import sys
 
 from .errors import AvianidError
+
+# argparse takes "-1e-5" or "-inf" for an option unless it looks like a negative number
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*([eE][-+]?\d+)?|\.\d+([eE][-+]?\d+)?|inf|infinity|nan)$",
+                              re.IGNORECASE)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``avianid: error: ...``, exit 2) and negative numbers
+    in any notation taken as values."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
+    def error(self, message: str):
+        self.exit(2, f"avianid: error: {message} (see '{self.prog} --help')\n")
+
+
+def number(lo: float | None = None, hi: float | None = None, *, lo_open: bool = False,
+           integer: bool = False, unit: str = ""):
+    """An argparse type: a finite number (an integer if ``integer``) in [lo, hi] (or (lo, hi]
+    with ``lo_open``); argparse adds the option's name to the message."""
+
+    def parse(text: str):
+        kind = "an integer" if integer else "a number"
+        try:
+            x = int(text) if integer else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {kind}, got {text!r}") from None
+        if not math.isfinite(x):
+            raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+        u = f" {unit}" if unit else ""
+        if lo is not None and (x <= lo if lo_open else x < lo):
+            raise argparse.ArgumentTypeError(f"must be {'>' if lo_open else '>='} {lo:g}{u}, "
+                                             f"got {text}")
+        if hi is not None and x > hi:
+            raise argparse.ArgumentTypeError(f"must be <= {hi:g}{u}, got {text}")
+        return x
+
+    parse.__name__ = "integer" if integer else "number"
+    return parse
+
+
+_POSITIVE = number(0.0, lo_open=True)
+_NON_NEGATIVE = number(0.0)
+
+
+def _output(args, option: str, *, directory: bool) -> None:
+    """Refuse an unusable output path before any work (see avianid._files.check_output)."""
+    from ._files import check_output
+
+    value = getattr(args, option.lstrip("-").replace("-", "_"), None)
+    if value:
+        check_output(value, option, directory=directory)
 
 
 def print_json(obj) -> None:
@@ -34,9 +90,14 @@ def _cmd_info(args) -> int:
 
 
 def _cmd_build_urdf(args) -> int:
+    from .errors import InputError
     from .model.morphology import available_species
     from .model.urdf import URDF_DIR, write_urdfs
 
+    if bool(args.out) == bool(args.in_package):
+        raise InputError("say where to write: --out DIR, or --in-package for the package's "
+                         "own urdf/ (not both)", field="--out")
+    _output(args, "--out", directory=True)
     for p in write_urdfs(args.species or available_species(), args.out or URDF_DIR):
         print(p)
     return 0
@@ -45,14 +106,18 @@ def _cmd_build_urdf(args) -> int:
 # ---- stability-map ---------------------------------------------------------------------
 def _float_list(text: str) -> list[float]:
     try:
-        return [float(x) for x in text.split(",") if x.strip()]
+        values = [float(x) for x in text.split(",") if x.strip()]
     except ValueError as err:
         raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from err
+    if not values or not all(0.0 < v <= 90.0 for v in values):
+        raise argparse.ArgumentTypeError(f"expected angles in (0, 90] deg, got {text!r}")
+    return values
 
 
 def _cmd_stability_map(args) -> int:
     from .jobs.stability_map_files import stability_map_job
 
+    _output(args, "--out", directory=True)
     smap = stability_map_job(args.y_ratio, args.torque_ratio, args.angles, out=args.out,
                              figures=_figures)
     if args.json:
@@ -71,6 +136,7 @@ def _cmd_stability_map(args) -> int:
 def _cmd_kinematics(args) -> int:
     from .jobs.conversions import kinematics_summary
 
+    _output(args, "--to-mot", directory=False)
     info = kinematics_summary(args.file, cutoff_hz=args.cutoff_hz, to_mot=args.to_mot)
     if args.json:
         print_json(info)
@@ -89,6 +155,7 @@ def _cmd_kinematics(args) -> int:
 def _cmd_landmarks(args) -> int:
     from .jobs.conversions import convert_landmarks
 
+    _output(args, "--out", directory=False)
     ang = convert_landmarks(args.file, fps=args.fps, facing=args.facing, y_axis=args.y_axis,
                             max_length_variation=args.max_length_variation,
                             species=args.species, out=args.out)
@@ -113,7 +180,8 @@ def _model_options(args):
                         massive_legs=getattr(args, "massive_legs", False),
                         slenderness=getattr(args, "slenderness", None),
                         cog_shift_m=getattr(args, "cog_shift", 0.0) or 0.0,
-                        foot=getattr(args, "foot", "rigid"))
+                        foot=getattr(args, "foot", "rigid"),
+                        allow_implausible=getattr(args, "allow_implausible", False))
 
 
 def perch_options(args):
@@ -129,6 +197,7 @@ def _cmd_perch(args) -> int:
     from .jobs.run import run_job
     from .jobs.summaries import format_perch
 
+    _output(args, "--out", directory=True)
     info = run_job(perch_options(args), out=args.out, figures=_figures).info
     if args.json:
         print_json(info)
@@ -145,11 +214,11 @@ def _stiffness(text: str):
     if text in STIFFNESS_PRESETS_N_PER_M:
         return text
     try:
-        return float(text)
-    except ValueError as err:
+        return _POSITIVE(text)
+    except argparse.ArgumentTypeError as err:
         raise argparse.ArgumentTypeError(
-            f"expected {', '.join(STIFFNESS_PRESETS_N_PER_M)} or a number in N/m, got {text!r}"
-        ) from err
+            f"expected {', '.join(STIFFNESS_PRESETS_N_PER_M)} or a number > 0 in N/m, got "
+            f"{text!r}") from err
 
 
 def _per_joint_arg(text: str):
@@ -157,7 +226,7 @@ def _per_joint_arg(text: str):
     usage = f"expected a number or joint=value pairs (tmt=500,ankle=500,...), got {text!r}"
     try:
         if "=" not in text:
-            return float(text)
+            return _NON_NEGATIVE(text)
         out = {}
         for part in text.split(","):
             name, _, value = part.partition("=")
@@ -166,8 +235,12 @@ def _per_joint_arg(text: str):
                 raise argparse.ArgumentTypeError(f"a value without a joint name; {usage}")
             if name in out:
                 raise argparse.ArgumentTypeError(f"joint {name!r} given twice; {usage}")
-            out[name] = float(value)
+            out[name] = _NON_NEGATIVE(value)
         return out
+    except argparse.ArgumentTypeError as err:
+        if "joint" in str(err):
+            raise
+        raise argparse.ArgumentTypeError(f"{err}; {usage}") from err
     except ValueError as err:
         raise argparse.ArgumentTypeError(usage) from err
 
@@ -189,6 +262,7 @@ def _cmd_ground(args) -> int:
     from .jobs.run import run_job
     from .jobs.summaries import format_ground
 
+    _output(args, "--out", directory=True)
     info = run_job(ground_options(args), out=args.out, figures=_figures).info
     if args.json:
         print_json(info)
@@ -206,6 +280,7 @@ def _cmd_replay(args) -> int:
 
     if not (args.html or args.open):
         raise InputError("say what to do: --html FILE and/or --open", field="replay")
+    _output(args, "--html", directory=False)
     replay = load_result(args.result_dir).replay
     from .viz import ReplayStyle, write_static_html
 
@@ -245,6 +320,7 @@ def _cmd_reproduce(args) -> int:
 
     from .studies.reproduce_files import write_reproduction
 
+    _output(args, "--out", directory=True)
     t0 = time.perf_counter()
     rep = write_reproduction(args.out, max_frames=args.max_frames, progress=not args.quiet)
     n_ok = sum(r.agrees is True for r in rep.rows)
@@ -255,13 +331,35 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
+_DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+
+
+def _cmd_sweep(args) -> int:
+    from .errors import InputError
+    from .studies.sweep import run_from_args
+    from .studies.sweep.spec import MAX_CASES, case_limit
+
+    if args.workers is not None and args.workers < 0:
+        raise InputError(f"must be >= 0 (0: in-process), got {args.workers}", field="--workers")
+    if args.scheduler is not None:
+        scheme, sep, rest = args.scheduler.partition("://")
+        if not (sep and scheme in _DASK_SCHEMES and rest) and not re.fullmatch(
+                r"[\w.-]+:\d+", args.scheduler):
+            raise InputError(f"{args.scheduler!r} is not a Dask scheduler address; give "
+                             "tcp://HOST:PORT (or tls://, ws://, wss://, ucx://, inproc://)",
+                             field="--scheduler", value=args.scheduler)
+    _output(args, "--out", directory=True)
+    with case_limit(args.max_cases or MAX_CASES):
+        return run_from_args(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .dynamics.actuation import ACTUATION_MODES
     from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M
     from .model.urdf import FOOT_MODELS
     from .simulate import INTEGRATOR_CHOICES
 
-    p = argparse.ArgumentParser(prog="avianid", description=__doc__.splitlines()[0])
+    p = _Parser(prog="avianid", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("info", help="print a species' model: joints, DOFs, masses, lengths")
@@ -271,12 +369,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("build-urdf", help="regenerate urdf/*.urdf from data/species/*.toml")
     s.add_argument("species", nargs="*", help="species names (default: all bundled)")
-    s.add_argument("--out", help="output directory (default: the package's urdf/)")
+    s.add_argument("--out", help="output directory (files are written only inside it)")
+    s.add_argument("--in-package", action="store_true",
+                   help="write into the package's own urdf/ (the committed models)")
     s.set_defaults(func=_cmd_build_urdf)
 
     s = sub.add_parser("stability-map", help="figure 5: stable CoG range vs acceleration angle")
-    s.add_argument("--y-ratio", type=float, default=1.0, help="y'_B = CoG height / foot length")
-    s.add_argument("--torque-ratio", type=float, default=0.0,
+    s.add_argument("--y-ratio", type=_POSITIVE, default=1.0, help="y'_B = CoG height / foot length")
+    s.add_argument("--torque-ratio", type=number(-1e3, 1e3), default=0.0,
                    help="T'_B = T_B / (|R| x_C); > 0 nose-up, < 0 nose-down")
     s.add_argument("--angles", type=_float_list, default=None,
                    help="acceleration angles [deg], comma-separated (default 1..90)")
@@ -286,7 +386,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("kinematics", help="check a kinematics file (and convert it to .mot)")
     s.add_argument("file")
-    s.add_argument("--cutoff-hz", type=float, default=None,
+    s.add_argument("--cutoff-hz", type=_POSITIVE, default=None,
                    help="smoothing cut-off for 'sampling: dense' files")
     s.add_argument("--to-mot", help="write the kinematics as an OpenSim .mot file")
     s.add_argument("--json", action="store_true")
@@ -295,10 +395,11 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("landmarks", help="digitised 2D landmarks -> joint angles, with a "
                        "segment-length (digitising error) check")
     s.add_argument("file")
-    s.add_argument("--fps", type=float, default=None, help="frame rate (DeepLabCut/DLTdv)")
+    s.add_argument("--fps", type=number(0.0, 1e7, lo_open=True), default=None,
+                   help="frame rate (DeepLabCut/DLTdv)")
     s.add_argument("--facing", choices=("right", "left"), default=None)
     s.add_argument("--y-axis", choices=("up", "down"), default=None)
-    s.add_argument("--max-length-variation", type=float, default=0.05,
+    s.add_argument("--max-length-variation", type=number(0.0, 1.0, lo_open=True), default=0.05,
                    help="warn when a segment length varies more than this fraction")
     s.add_argument("--species", default="unknown", help="species name for the output file")
     s.add_argument("--out", help="write a relative-convention kinematics CSV")
@@ -312,14 +413,17 @@ def build_parser() -> argparse.ArgumentParser:
                        "trial, a reconstruction)")
         s.add_argument("--species", default=DEFAULT_SPECIES[job],
                        help="bundled species name or path to a species TOML")
-        s.add_argument("--cutoff-hz", type=float, default=None,
+        s.add_argument("--cutoff-hz", type=_POSITIVE, default=None,
                        help="smoothing cut-off for 'sampling: dense' kinematics")
         s.add_argument("--massive-legs", action="store_true",
                        help="leg segments carry mass (default: massless legs, as the paper)")
-        s.add_argument("--slenderness", type=float, default=None,
+        s.add_argument("--slenderness", type=number(1.0), default=None,
                        help="body spheroid length/width (default: the species value)")
-        s.add_argument("--cog-shift", type=float, default=0.0,
+        s.add_argument("--cog-shift", type=number(), default=0.0,
                        help="shift the body CoG forward along the body axis [m]")
+        s.add_argument("--allow-implausible", action="store_true",
+                       help="accept a morphology outside the plausible bird ranges "
+                       "(recorded in run.json)")
         s.add_argument("--json", action="store_true")
         s.add_argument("--out", help="directory for timeseries.csv, run.json and figures")
 
@@ -329,9 +433,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--no-wings", action="store_true", help="model without wings")
     s.add_argument("--aero", action="store_true",
                    help="add quasi-steady blade-element wing aerodynamics (still air)")
-    s.add_argument("--toe-off-time", type=float, default=None,
+    s.add_argument("--toe-off-time", type=_POSITIVE, default=None,
                    help="toe-off time T [s] (default: the file's toe_off_time_s)")
-    s.add_argument("--sample-step", type=float, default=1e-3,
+    s.add_argument("--sample-step", type=_POSITIVE, default=1e-3,
                    help="time step for the inverse dynamics [s]")
     s.set_defaults(func=_cmd_perch)
 
@@ -344,7 +448,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--integrator", choices=INTEGRATOR_CHOICES, default=None,
                    help="default: rk4 for the paper's model, adaptive (implicit Radau) when "
                    "joints are pd/elastic or the foot is articulated (those runs are stiff)")
-    s.add_argument("--dt", type=float, default=1e-5, help="RK4 step [s] (paper: 1e-5)")
+    s.add_argument("--dt", type=_POSITIVE, default=1e-5, help="RK4 step [s] (paper: 1e-5)")
     s.add_argument("--actuation", choices=ACTUATION_MODES, default="kinematic",
                    help="leg joints follow the kinematics exactly (the paper's), by PD "
                    "tracking, or through series-elastic springs")
@@ -359,9 +463,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--foot", choices=FOOT_MODELS, default="rigid",
                    help="one rigid foot segment (the paper's) or hallux + two digit-III "
                    "segments on passive springs with three contacts")
-    s.add_argument("--foot-stiffness", type=float, default=None,
+    s.add_argument("--foot-stiffness", type=_POSITIVE, default=None,
                    help="articulated foot joints' stiffness [N m/rad] (default 4, assumed)")
-    s.add_argument("--foot-damping", type=float, default=None,
+    s.add_argument("--foot-damping", type=number(0.0), default=None,
                    help="articulated foot joints' damping [N m s/rad] (default 0.02, assumed)")
     s.add_argument("--wings", dest="no_wings", action="store_false", default=True,
                    help="include the wings (default: none, as the paper's guinea fowl)")
@@ -375,32 +479,37 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--html", help="write a self-contained static HTML replay (opens offline)")
     s.add_argument("--open", action="store_true",
                    help="serve a live meshcat viewer on 127.0.0.1 and wait")
-    s.add_argument("--fps", type=float, default=30.0)
-    s.add_argument("--max-frames", type=int, default=200)
+    s.add_argument("--fps", type=number(0.0, 1000.0, lo_open=True), default=30.0)
+    s.add_argument("--max-frames", type=number(2, 100_000, integer=True), default=200)
     s.set_defaults(func=_cmd_replay)
 
     s = sub.add_parser("reproduce", help="the whole paper on the bundled data: figures, CSV, "
                        "HTML replays and REPORT.md (the main job)")
     s.add_argument("--out", default="avianid-results", help="output directory")
-    s.add_argument("--max-frames", type=int, default=120, help="frames per HTML replay")
+    s.add_argument("--max-frames", type=number(2, 100_000, integer=True), default=120,
+                   help="frames per HTML replay")
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=_cmd_reproduce)
 
     s = sub.add_parser("bench", help="measure the speed of the ground and perch jobs")
     s.add_argument("--json", action="store_true")
-    s.add_argument("--repeats", type=int, default=3)
+    s.add_argument("--repeats", type=number(1, 1000, integer=True), default=3)
     s.add_argument("--no-sweep", action="store_true", help="skip the sweep throughput figure")
     s.add_argument("--no-dynamic", action="store_true",
                    help="skip the PD / series-elastic / articulated-foot runs")
     s.set_defaults(func=_cmd_bench)
 
     from .studies import sweep
+    from .studies.sweep import spec as sweep_spec
 
     s = sub.add_parser("sweep", help="run a parameter sweep locally or on a Dask cluster",
                        epilog=sweep.parameters_text(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     sweep.add_arguments(s)
-    s.set_defaults(func=sweep.run_from_args)
+    s.add_argument("--max-cases", type=number(1, integer=True), default=None,
+                   help="allow a spec with more cases than the default limit "
+                   f"({sweep_spec.MAX_CASES})")
+    s.set_defaults(func=_cmd_sweep)
     return p
 
 
@@ -411,6 +520,10 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except AvianidError as err:
         print(f"avianid: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:  # the file system refused a write (full, read-only, vanished)
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"avianid: error: {where}{err.strerror or err}", file=sys.stderr)
         return 2
 
 

@@ -17,12 +17,18 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._checks import in_range, non_negative, positive, work_bound
 from ..conventions import G
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from ..simulate import SimulationSettings, simulate
 from ..stability import StabilityWindows, stability_windows
-from .inputs import DEFAULT_SPECIES, ModelOptions, job_bird, job_trial
+from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
+
+MAX_STEPS = 5_000_000
+"""Most integration steps (span / dt) one ground job may take (refused up front past it)."""
+MAX_CHECK_SAMPLES = 100_000
+"""Most samples of the motion checked for joint ranges and the support before a run."""
 
 if TYPE_CHECKING:
     from ..simulate import SimulationResult
@@ -202,6 +208,36 @@ class GroundOptions:
     aero: bool = False
     t_end_s: float | None = None
 
+    def __post_init__(self) -> None:
+        from ..dynamics.contact import STIFFNESS_PRESETS_N_PER_M
+        from ..errors import UnknownNameError
+        from ..simulate import INTEGRATOR_CHOICES
+
+        if isinstance(self.stiffness, str):
+            if self.stiffness not in STIFFNESS_PRESETS_N_PER_M:
+                raise UnknownNameError("--stiffness preset", self.stiffness,
+                                       STIFFNESS_PRESETS_N_PER_M)
+        else:
+            in_range(self.stiffness, "--stiffness (stiffness)", 1.0, 1e9, unit="N/m",
+                     advice="the presets span 1e3 to 1e5 N/m")
+        if self.integrator is not None and self.integrator not in INTEGRATOR_CHOICES:
+            raise UnknownNameError("integrator", str(self.integrator), INTEGRATOR_CHOICES)
+        in_range(self.dt_s, "--dt (dt_s)", 1e-7, 1e-3, unit="s", advice="the paper's RK4 step is 1e-5 s")
+        for value, option, check in (
+                (self.cutoff_hz, "--cutoff-hz (cutoff_hz)", positive),
+                (self.foot_stiffness, "--foot-stiffness (foot_stiffness)", positive),
+                (self.foot_damping, "--foot-damping (foot_damping)", non_negative),
+                (self.armature, "armature", non_negative),
+                (self.t_end_s, "t_end_s", positive)):
+            if value is not None:
+                check(value, option)
+        positive(self.joint_damping_ratio, "joint_damping_ratio")
+        for value, option, check in ((self.joint_stiffness, "--joint-stiffness (joint_stiffness)", positive),
+                                     (self.joint_damping, "--joint-damping (joint_damping)", non_negative)):
+            for v in (value.values() if isinstance(value, dict) else
+                      () if value is None else (value,)):
+                check(v, option)
+
     @property
     def dynamic(self) -> bool:
         """A run with free joints or external forces (the multibody engine)."""
@@ -260,6 +296,12 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
                              "drop --wings (and --aero) or use a trial with wing motion",
                              source=str(trial.path), field="--wings")
         motion = trial.motion
+    span = (options.t_end_s or motion.t_end) - motion.t_start
+    work_bound(span / options.dt_s, MAX_STEPS, "integration steps", "--dt",
+               f"use a coarser --dt or a kinematics file spanning less time (it spans {span:g} s)")
+    n = int(min(span / options.dt_s, MAX_CHECK_SAMPLES)) + 1
+    check_motion(bird, motion.sample(np.linspace(motion.t_start, motion.t_end, n)),
+                 str(trial.path) if trial is not None else "motion")
     if opts.foot == "rigid" and (options.foot_stiffness is not None
                                  or options.foot_damping is not None):
         raise InputError("--foot-stiffness and --foot-damping need --foot articulated",
@@ -300,5 +342,6 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
             "aero": aero is not None,
             "stiffness_n_per_m": result.simulation.contact.stiffness_n_per_m,
             "experimental_toe_off_time_s": toe_off, "model_options": opts.to_dict(),
+            "allow_implausible": bird.morphology.allow_implausible,
             **result.summary}
     return GroundJob(options=options, info=info, result=result, toe_off_time_s=toe_off)

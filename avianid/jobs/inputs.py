@@ -8,13 +8,14 @@ and in the job modules.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
+from .._checks import finite, in_range
 from ..errors import InputError, UnknownNameError
 from ..kinematics.trials import DEFAULT_SPECIES, DEFAULT_TRIALS, Trial, load_trial
 from ..model.bird import BirdModel, load_bird
-from ..model.morphology import Morphology
+from ..model.morphology import Morphology, load_species
 from ..model.urdf import FOOT_MODELS
 
 
@@ -27,6 +28,8 @@ class ModelOptions:
     slenderness: body spheroid length / width [-]; None: the species value.
     cog_shift_m: body CoG shifted forward along the body axis [m].
     foot: "rigid" (the paper's single segment) or "articulated".
+    allow_implausible: accept a morphology outside the plausible bird ranges
+        (:data:`avianid.model.morphology.PLAUSIBLE`); recorded in ``run.json``.
     """
 
     wings: bool = True
@@ -34,10 +37,22 @@ class ModelOptions:
     slenderness: float | None = None
     cog_shift_m: float = 0.0
     foot: str = "rigid"
+    allow_implausible: bool = False
 
     def __post_init__(self) -> None:
         if self.foot not in FOOT_MODELS:
             raise UnknownNameError("foot model", str(self.foot), FOOT_MODELS)
+        finite(self.cog_shift_m, "--cog-shift (cog_shift_m)")
+        if not self.allow_implausible:
+            in_range(self.cog_shift_m, "--cog-shift (cog_shift_m)", -0.5, 0.5, unit="m",
+                     advice="a CoG shift is a fraction of the body length (or pass "
+                     "--allow-implausible)")
+            if self.slenderness is not None:
+                in_range(self.slenderness, "--slenderness (slenderness)", 1.0, 10.0,
+                         advice="a bird's body is 1 to 10 times as long as wide (or pass "
+                         "--allow-implausible)")
+        elif self.slenderness is not None:
+            finite(self.slenderness, "--slenderness (slenderness)")
 
     def to_dict(self) -> dict:
         """The ``model_options`` of a result's ``run.json``."""
@@ -56,7 +71,13 @@ class ModelOptions:
 def job_bird(species: str | Path | Morphology, model: ModelOptions) -> BirdModel:
     """The ground-kind model of ``species`` (bundled name, TOML path or a Morphology) that
     every job runs on (the perch job holds its root at the perch)."""
-    return load_bird(species, "ground", **model.to_dict())
+    options = model.to_dict()
+    allow = options.pop("allow_implausible")
+    if not isinstance(species, Morphology):
+        species = load_species(species, allow_implausible=allow)
+    elif allow and not species.allow_implausible:
+        species = replace(species, allow_implausible=True)
+    return load_bird(species, "ground", **options)
 
 
 def job_trial(job: str, kinematics: str | Path | None, bird: BirdModel, *, wings: bool,
@@ -68,3 +89,53 @@ def job_trial(job: str, kinematics: str | Path | None, bird: BirdModel, *, wings
 
 
 __all__ = ["DEFAULT_SPECIES", "DEFAULT_TRIALS", "ModelOptions", "job_bird", "job_trial"]
+
+
+#: How far [m] a leg joint may dip below the support line before the motion is refused.
+SUPPORT_TOLERANCE_M = 1e-3
+
+
+def _support_height(bird: BirdModel, data) -> float:
+    f = bird.frames
+    names = [n for n in ("perch_contact", "rear_toe", "front_toe") if n in f]
+    return min(float(data.oMf[f[n]].translation[1]) for n in names)
+
+
+def check_motion(bird: BirdModel, traj, source: str) -> None:
+    """Refuse a sampled motion (``traj``: the trajectory at the job's own sampling) whose
+    joints leave the model's ranges between the file's knots (a spline overshoot), or that
+    puts the knee, hip or intertarsal joint below the support (perch line or ground)."""
+    import numpy as np
+    import pinocchio as pin
+
+    from ..kinematics.angles import find_limit_violation
+
+    # joints the motion drives (an articulated foot's passive joints start at 0)
+    names = [n for n in bird.joint_names if n in traj.joint_names]
+    q = np.asarray(traj.q)[:, [list(traj.joint_names).index(n) for n in names]]
+    limits = bird.joint_limits()
+    hit = find_limit_violation(q, names, {n: limits[n] for n in names})
+    if hit is not None:
+        j, i, count, lo, hi = hit
+        name = names[j]
+        raise InputError(
+            f"the interpolated motion reaches {np.degrees(q[i, j]):.4g} deg at t = "
+            f"{traj.t[i]:.6g} s ({count} samples outside [{np.degrees(lo):.4g}, "
+            f"{np.degrees(hi):.4g}] deg), between the file's knots: the spline overshoots; "
+            "add knots there or use 'sampling: dense' with --cutoff-hz", source=source,
+            field=name, value=float(q[i, j]))
+    model, data = bird.model, bird.model.createData()
+    legs = [n for n in ("ankle", "knee", "hip") if model.existJointName(n)]
+    step = max(1, len(q) // 2000)
+    for i in range(0, len(q), step):
+        pin.framesForwardKinematics(model, data,
+                                    bird.configuration(dict(zip(names, q[i], strict=True))))
+        ground = _support_height(bird, data)
+        for n in legs:
+            y = float(data.oMi[model.getJointId(n)].translation[1])
+            if y < ground - SUPPORT_TOLERANCE_M:
+                raise InputError(
+                    f"the {n} goes {1e3 * (ground - y):.1f} mm below the support at t = "
+                    f"{traj.t[i]:.6g} s: the leg would pass through the perch or ground; check "
+                    "the file's angle signs and convention", source=source, field=n,
+                    value=float(traj.t[i]))

@@ -19,12 +19,15 @@ from pathlib import Path
 import numpy as np
 
 from .. import stability
-from .._checks import positive
+from .._checks import in_range, positive, work_bound
 from ..dynamics.inverse import Reactions, support_reactions
 from ..errors import InputError
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
-from .inputs import DEFAULT_SPECIES, ModelOptions, job_bird, job_trial
+from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
+
+MAX_SAMPLES = 200_000
+"""Most inverse-dynamics samples one perch job computes (refused up front past it)."""
 
 VALID_T_OVER_T = 0.7
 """End of the perch model's trusted region, as a fraction of the toe-off time T."""
@@ -150,7 +153,12 @@ class PerchOptions:
     compare_without_wings: bool = True
 
     def __post_init__(self) -> None:
-        positive(self.sample_step_s, "sample_step_s")
+        in_range(self.sample_step_s, "--sample-step (sample_step_s)", 1e-6, 0.05, unit="s",
+                 advice="the paper samples every 1e-3 s")
+        if self.toe_off_time_s is not None:
+            positive(self.toe_off_time_s, "--toe-off-time (toe_off_time_s)")
+        if self.cutoff_hz is not None:
+            positive(self.cutoff_hz, "--cutoff-hz (cutoff_hz)")
 
 
 @dataclass(frozen=True)
@@ -173,11 +181,22 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     bird = job_bird(options.species, opts)
     trial = job_trial("perch", options.kinematics, bird, wings=opts.wings,
                       cutoff_hz=options.cutoff_hz)
-    T = options.toe_off_time_s or trial.toe_off_time_s
+    T = options.toe_off_time_s if options.toe_off_time_s is not None else trial.toe_off_time_s
     if not T:
         raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
                          "or pass --toe-off-time", source=str(trial.path), field="toe_off_time_s")
+    m = trial.motion
+    if not m.t_start < T <= m.t_end + 1e-9:
+        where = "--toe-off-time" if options.toe_off_time_s is not None else "toe_off_time_s"
+        raise InputError(f"toe-off at {T:g} s is outside the kinematics' span "
+                         f"({m.t_start:g} s, {m.t_end:g} s]; give a time within it",
+                         source=None if options.toe_off_time_s is not None else str(trial.path),
+                         field=where, value=T)
+    work_bound((m.t_end - m.t_start) / options.sample_step_s + 1, MAX_SAMPLES, "samples",
+               "--sample-step", f"use a coarser --sample-step or a kinematics file spanning "
+               f"less time (it spans {m.t_end - m.t_start:g} s)")
     traj = trial.sample(dt=options.sample_step_s)
+    check_motion(bird, traj, str(trial.path))
     aero = None
     if options.aero:
         from ..dynamics.aero import WingAeroParams
@@ -191,7 +210,8 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     s = dict(result.summary)
     info = {"job": "perch", "species": bird.morphology.name, "kinematics": str(trial.path),
             "reconstructed": trial.reconstructed, "wings": opts.wings,
-            "aero": aero is not None, "model_options": opts.to_dict(), **s}
+            "aero": aero is not None, "model_options": opts.to_dict(),
+            "allow_implausible": bird.morphology.allow_implausible, **s}
     if no_wings is not None:
         sn = no_wings.summary
         info["without_wings"] = sn

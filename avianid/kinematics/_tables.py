@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._files import read_text
 from ..errors import InputError
 
 TIME_ALIASES = ("time_s", "time", "t")
@@ -51,13 +52,7 @@ def _parse_float(cell: str, source, label, row, line):
 
 def _read_lines(path: str | Path) -> tuple[str, list[str]]:
     source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputError("file not found", source=source) from None
-    except UnicodeDecodeError as err:
-        raise InputError(f"not UTF-8 text ({err.reason})", source=source) from err
-    return source, text.splitlines()
+    return source, read_text(path, what="file").splitlines()
 
 
 def _parse_table(lines: list[str], start: int, source: str, *, delimiter: str = ",",

@@ -172,7 +172,13 @@ def _smoothing_quintic(tau: np.ndarray, y: np.ndarray, lam: float) -> si.BSpline
     ab = np.zeros((bandwidth + 1, a.shape[0]))
     for d in range(bandwidth + 1):
         ab[bandwidth - d, d:] = a.diagonal(d)
-    coef = sl.solveh_banded(ab, b.T @ y)
+    try:
+        coef = sl.solveh_banded(ab, b.T @ y)
+    except np.linalg.LinAlgError:
+        raise InputError(f"smoothing {tau.size} samples is numerically singular: the cut-off "
+                         "is too far below the sampling rate; use a higher --cutoff-hz or "
+                         "resample the file to fewer samples", field="--cutoff-hz",
+                         value=lam) from None
     return si.BSpline(knots, coef, k)
 
 

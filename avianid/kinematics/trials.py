@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._files import path_exists
 from .._paths import KINEMATICS_DIR
 from ..conventions import ALL_WING_JOINTS, LEG_JOINTS
 from ..errors import InputError, UnknownNameError
@@ -37,12 +38,10 @@ def bundled_trials() -> list[str]:
 def trial_path(name_or_path: str | Path) -> Path:
     """A bundled trial name, or a path to a kinematics file."""
     p = Path(name_or_path)
-    if p.suffix.lower() in (".csv", ".mot") or p.exists():
-        if not p.exists():
-            raise InputError("file not found", source=str(p))
-        return p
+    if p.suffix.lower() in (".csv", ".mot") or "/" in str(name_or_path) or path_exists(p):
+        return p  # the reader names what is wrong with it (missing, a directory, ...)
     cand = KINEMATICS_DIR / f"{name_or_path}.csv"
-    if not cand.exists():
+    if not path_exists(cand):
         raise UnknownNameError("trial", str(name_or_path), bundled_trials())
     return cand
 
@@ -97,7 +96,20 @@ def _wing_params(extras: dict[str, str], source: str):
         except ValueError as err:
             raise InputError(f"must be a number, got {text!r}", source=source,
                              field=key) from err
-    return WingKinematicsParams(**kw) if kw else None
+    if not kw:
+        return None
+    required = [f.name for f in dataclasses.fields(WingKinematicsParams)
+                if f.default is dataclasses.MISSING]
+    missing = [n for n in required if n not in kw]
+    if missing:
+        raise InputError(f"wing metadata is incomplete: add '# x_wing_{missing[0]}: ...' "
+                         f"(the wing model needs {', '.join('x_wing_' + n for n in required)})",
+                         source=source, field=f"x_wing_{missing[0]}")
+    try:
+        return WingKinematicsParams(**kw)
+    except InputError as err:
+        raise InputError(str(err).split(": ", 1)[-1], source=source,
+                         field=f"x_wing_{err.field}", value=err.value) from err
 
 
 def load_trial(name_or_path: str | Path, *, wings: bool = True, limits=None,

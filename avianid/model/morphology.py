@@ -20,6 +20,7 @@ Derived quantities (all SI):
 from __future__ import annotations
 
 import math
+import re
 import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -31,6 +32,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from .._files import path_exists, read_text
 from .._paths import SPECIES_DIR
 
 # (section, key, unit, rule) — rule: "pos" > 0, "neg" < 0, "frac" in [0, 1], "any".
@@ -61,6 +63,23 @@ _SCHEMA: tuple[tuple[str, str, str, str], ...] = (
     ("leg_masses", "tarsometatarsus", "1", "frac"),
     ("leg_masses", "foot", "1", "frac"),
 )
+
+
+#: Plausible ranges for a bird, |value| in [lo, hi] (ostrich to hummingbird, with margin).
+PLAUSIBLE: dict[str, tuple[float, float, str]] = {
+    "mass_kg": (1e-3, 200.0, "kg"),
+    "femur_m": (1e-3, 1.0, "m"),
+    "tibiotarsus_m": (1e-3, 1.0, "m"),
+    "tarsometatarsus_m": (1e-3, 1.0, "m"),
+    "rear_toe_x_m": (1e-4, 0.5, "m"),
+    "front_toe_x_m": (1e-3, 0.5, "m"),
+    "cog_from_hip_m": (0.0, 1.0, "m"),
+    "slenderness": (1.0, 10.0, "(length/width)"),
+    "frontal_area_m2": (1e-6, 1.0, "m^2"),
+    "wing_mass_kg": (1e-5, 20.0, "kg"),
+    "wing_length_m": (1e-3, 3.0, "m"),
+    "shoulder_from_cog_m": (0.0, 1.0, "m"),
+}
 
 
 @dataclass(frozen=True)
@@ -94,6 +113,9 @@ class Morphology:
     tarsometatarsus, foot (used by the massive-legs variant only)."""
     sources: dict[str, str] = field(default_factory=dict, compare=False)
     path: str | None = field(default=None, compare=False)
+    allow_implausible: bool = False
+    """Accept values outside :data:`PLAUSIBLE` (a TOML's ``allow_implausible = true`` or the
+    jobs' ``allow_implausible`` option); recorded in a job's ``run.json``."""
 
     def __post_init__(self):
         src = self.path or self.name
@@ -112,6 +134,8 @@ class Morphology:
         need(self.slenderness >= 1.0, "slenderness",
              f"a prolate spheroid has slenderness (length/width) >= 1, got {self.slenderness}",
              self.slenderness)
+        if not self.allow_implausible:
+            self._check_plausible(src)
         fr = self.wing_segment_fractions
         need(len(fr) == 3 and all(0 < f < 1 for f in fr) and abs(sum(fr) - 1) < 1e-9,
              "wing_segment_fractions",
@@ -127,6 +151,17 @@ class Morphology:
         need(total < 0.9, "leg_mass_fractions",
              f"legs ({sum(legs.values()):.3f}) plus wings ({2 * self.wing_mass_kg / self.mass_kg:.3f})"
              f" take {total:.3f} of the total mass; the body must keep at least 10 %", legs)
+
+    def _check_plausible(self, src: str) -> None:
+        for fld, (lo, hi, unit) in PLAUSIBLE.items():
+            v = getattr(self, fld)
+            for x in (v if isinstance(v, tuple) else (v,)):
+                if not lo <= abs(x) <= hi:
+                    raise MorphologyError(
+                        f"{x:g} {unit} is implausible for a bird (|value| expected in "
+                        f"[{lo:g}, {hi:g}] {unit}); if it is really meant, add "
+                        "'allow_implausible = true' at the top of the species TOML (or pass "
+                        "--allow-implausible)", source=src, field=fld, value=v)
 
     # ---- derived quantities -------------------------------------------------------------
     @property
@@ -180,24 +215,37 @@ def available_species(species_dir: Path = SPECIES_DIR) -> list[str]:
     return sorted(p.stem for p in Path(species_dir).glob("*.toml"))
 
 
-def load_species(name_or_path: str | Path, species_dir: Path = SPECIES_DIR) -> Morphology:
-    """Load a bundled species by name, or any species file by path."""
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
+
+
+def check_species_name(name: str, source: str | None = None) -> str:
+    """``name`` if it can name a file (letters, digits, '_' and '-', at most 64); output file
+    names are built from it, so a path ('../x', '/tmp/x') is refused, never followed."""
+    if not isinstance(name, str) or not _NAME.fullmatch(name):
+        raise MorphologyError(f"{name!r} cannot name output files: use letters, digits, '_' "
+                              "and '-' only (at most 64, no path)", source=source,
+                              field="species.name", value=name)
+    return name
+
+
+def load_species(name_or_path: str | Path, species_dir: Path = SPECIES_DIR, *,
+                 allow_implausible: bool = False) -> Morphology:
+    """Load a bundled species by name, or any species file by path (``allow_implausible``:
+    accept values outside :data:`PLAUSIBLE`, as the TOML key does)."""
     p = Path(name_or_path)
     if p.suffix != ".toml":
         p = Path(species_dir) / f"{name_or_path}.toml"
-        if not p.exists():
+        if "/" in str(name_or_path) or not path_exists(p):
             raise UnknownNameError("species", str(name_or_path), available_species(species_dir))
-    return morphology_from_toml(p)
+    return morphology_from_toml(p, allow_implausible=allow_implausible)
 
 
-def morphology_from_toml(path: str | Path) -> Morphology:
-    """Parse and validate one species file."""
+def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -> Morphology:
+    """Parse and validate one species file (``allow_implausible``: as the TOML key)."""
     path = Path(path)
     src = str(path)
     try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError as err:
-        raise MorphologyError("file not found", source=src) from err
+        doc = tomllib.loads(read_text(path, what="species TOML"))
     except tomllib.TOMLDecodeError as err:
         raise MorphologyError(f"not valid TOML: {err}", source=src) from err
 
@@ -205,7 +253,11 @@ def morphology_from_toml(path: str | Path) -> Morphology:
     sources: dict[str, str] = {}
     for section, key, unit, rule in _SCHEMA:
         fld = f"{section}.{key}"
-        entry = doc.get(section, {}).get(key)
+        table = doc.get(section, {})
+        if not isinstance(table, dict):
+            raise MorphologyError(f"must be a table [{section}]", source=src, field=section,
+                                  value=table)
+        entry = table.get(key)
         if entry is None:
             raise MorphologyError(
                 f"missing; add {key} = {{ value = ..., unit = \"{unit}\", source = \"...\" }} "
@@ -234,11 +286,31 @@ def morphology_from_toml(path: str | Path) -> Morphology:
         sources[fld] = source
 
     meta = doc.get("species", {})
+    if not isinstance(meta, dict):
+        raise MorphologyError("must be a table [species]", source=src, field="species")
     name = meta.get("name", path.stem)
-    if not isinstance(name, str) or not name:
-        raise MorphologyError("must be a non-empty string", source=src, field="species.name")
+    check_species_name(name, src)
+    allow = doc.get("allow_implausible", meta.get("allow_implausible", False))
+    if not isinstance(allow, bool):
+        raise MorphologyError("must be true or false", source=src, field="allow_implausible",
+                              value=allow)
     m = values[("mass", "total")]
+    lo, hi, _ = PLAUSIBLE["mass_kg"]
+    if not (allow or allow_implausible or lo <= m <= hi):  # before the power laws use it
+        raise MorphologyError(f"{m:g} kg is implausible for a bird (expected in [{lo:g}, "
+                              f"{hi:g}] kg); if it is really meant, add 'allow_implausible = "
+                              "true' at the top of the species TOML (or pass "
+                              "--allow-implausible)", source=src, field="mass.total", value=m)
     v = lambda s, k: values[(s, k)]  # noqa: E731
+    try:
+        return _morphology(name, meta, m, v, sources, src, allow or allow_implausible)
+    except OverflowError:
+        raise MorphologyError("a mass-scaling law overflows (mass^exponent is too large); "
+                              "check mass.total and the wing/body exponents", source=src,
+                              field="mass.total", value=m) from None
+
+
+def _morphology(name, meta, m, v, sources, src, allow) -> Morphology:
     return Morphology(
         name=name,
         scientific_name=str(meta.get("scientific_name", "")),
@@ -261,4 +333,5 @@ def morphology_from_toml(path: str | Path) -> Morphology:
                             ("femur", "tibiotarsus", "tarsometatarsus", "foot")},
         sources=sources,
         path=src,
+        allow_implausible=allow,
     )

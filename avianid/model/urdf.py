@@ -374,18 +374,29 @@ def urdf_string(morph: Morphology, variant: ModelVariant = ModelVariant()) -> st
 
 
 def urdf_path(species: str, variant: ModelVariant = ModelVariant(), urdf_dir: Path = URDF_DIR) -> Path:
-    return Path(urdf_dir) / f"{species}{variant.suffix}.urdf"
+    """Where a species' variant is written: always a plain file name inside ``urdf_dir``."""
+    from .morphology import check_species_name
+
+    return Path(urdf_dir) / f"{check_species_name(species)}{variant.suffix}.urdf"
 
 
-def write_urdfs(species_names, urdf_dir: Path = URDF_DIR) -> list[Path]:
-    """Write the committed variants of each species; returns the paths written."""
+def write_urdfs(species_names, urdf_dir: str | Path) -> list[Path]:
+    """Write the committed variants of each species into ``urdf_dir`` (and nowhere else;
+    the package's own ``urdf/`` is :data:`URDF_DIR`, given explicitly); returns the paths."""
     from .morphology import load_species
 
     urdf_dir = Path(urdf_dir)
-    urdf_dir.mkdir(parents=True, exist_ok=True)
+    morphs = [load_species(name) for name in species_names]  # every input checked first
+    if urdf_dir.exists() and not urdf_dir.is_dir():
+        raise InputError("is not a directory; give a directory for the URDF files",
+                         source=str(urdf_dir), field="--out")
+    try:
+        urdf_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError(f"cannot be created ({err.strerror})", source=str(urdf_dir),
+                         field="--out") from None
     out = []
-    for name in species_names:
-        morph = load_species(name)
+    for morph in morphs:
         for variant in COMMITTED_VARIANTS:
             p = urdf_path(morph.name, variant, urdf_dir)
             p.write_text(urdf_string(morph, variant), encoding="utf-8")

@@ -35,13 +35,17 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import sys
 from collections.abc import Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from itertools import product
 from pathlib import Path
 from typing import Any
 
+from ..._files import path_exists, read_bytes, read_text
 from ..._paths import SWEEPS_DIR
 from ...errors import InputError, UnknownNameError
 from ...kinematics.synthetic import SYNTHETIC
@@ -53,6 +57,26 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 _TOP_KEYS = ("job", "species", "description", "base", "grid", "case")
+
+
+MAX_CASES = 10_000
+"""Most cases a sweep spec may define unless raised (``--max-cases``, :func:`case_limit`);
+each case is checked and recorded before any runs, so the count is refused up front."""
+
+_MAX_CASES: ContextVar[int] = ContextVar("max_cases", default=MAX_CASES)
+
+
+@contextmanager
+def case_limit(max_cases: int):
+    """Within the block, specs may define up to ``max_cases`` cases (``--max-cases``)."""
+    if isinstance(max_cases, bool) or not isinstance(max_cases, int) or max_cases < 1:
+        raise InputError(f"must be a whole number >= 1, got {max_cases!r}", field="--max-cases",
+                         value=max_cases)
+    token = _MAX_CASES.set(max_cases)
+    try:
+        yield
+    finally:
+        _MAX_CASES.reset(token)
 
 
 def canonical_json(obj) -> str:
@@ -84,7 +108,7 @@ def _input_file(kind: str, value: str) -> Path | None:
 
 
 def _file_digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    return hashlib.sha256(read_bytes(path, what="input file")).hexdigest()
 
 
 def _check_wing_columns(cases, source: str) -> None:
@@ -158,10 +182,8 @@ def bundled_specs() -> list[str]:
 
 def _find_spec_file(path_or_name: str | Path) -> Path:
     p = Path(path_or_name)
-    if p.suffix == ".toml" or p.exists():
-        if not p.is_file():
-            raise InputError("sweep spec not found", source=str(p))
-        return p
+    if p.suffix == ".toml" or "/" in str(path_or_name) or path_exists(p):
+        return p  # the opener names what is wrong with it (missing, a directory, ...)
     bundled = SWEEPS_DIR / f"{path_or_name}.toml"
     if not bundled.is_file():
         raise UnknownNameError("bundled sweep spec", str(path_or_name), bundled_specs())
@@ -175,7 +197,7 @@ def load_spec(path_or_name: str | Path) -> SweepSpec:
     """
     path = _find_spec_file(path_or_name)
     try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+        doc = tomllib.loads(read_text(path, what="sweep spec"))
     except tomllib.TOMLDecodeError as err:
         raise InputError(f"not valid TOML: {err}", source=str(path)) from err
     return spec_from_dict(doc, source=str(path), base_dir=path.parent)
@@ -273,6 +295,12 @@ def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
         raise InputError("the spec defines no cases: add a [grid] of values or [[case]] "
                          "tables", source=source, field="grid")
     listed = listed or [({}, "")]
+    n_cases = len(listed) * math.prod(len(v) for v in grid.values())
+    limit = _MAX_CASES.get()
+    if n_cases > limit:
+        raise InputError(f"defines {n_cases} cases, more than the limit of {limit}; split the "
+                         "sweep into smaller specs, thin the [grid], or raise the limit with "
+                         "--max-cases", source=source, field="grid", value=n_cases)
 
     defaults = {p.name: p.default_for(job) for p in accepted.values()}
     points = [{**defaults, **base, **entries, **dict(zip(grid, point, strict=True))}
