@@ -248,3 +248,18 @@ def test_crlf_and_bom_read_as_the_plain_file(tmp_path):
         assert other.columns == plain.columns
         np.testing.assert_array_equal(other.t, plain.t)
         np.testing.assert_array_equal(other.values, plain.values)
+
+
+def test_implausible_morphology_is_accepted_when_asked(tmp_path):
+    """`allow_implausible = true` (or the option) is the way through, and it is kept."""
+    from avianid.errors import MorphologyError
+    from avianid.model.morphology import load_species
+
+    heavy = mass("1e4")
+    (tmp_path / "s.toml").write_text(heavy, encoding="utf-8")
+    with pytest.raises(MorphologyError, match="implausible"):
+        load_species(tmp_path / "s.toml")
+    assert load_species(tmp_path / "s.toml", allow_implausible=True).allow_implausible
+    (tmp_path / "t.toml").write_text("allow_implausible = true\n" + heavy, encoding="utf-8")
+    m = load_species(tmp_path / "t.toml")
+    assert m.allow_implausible and m.mass_kg == 1e4
