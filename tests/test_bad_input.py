@@ -263,3 +263,11 @@ def test_implausible_morphology_is_accepted_when_asked(tmp_path):
     (tmp_path / "t.toml").write_text("allow_implausible = true\n" + heavy, encoding="utf-8")
     m = load_species(tmp_path / "t.toml")
     assert m.allow_implausible and m.mass_kg == 1e4
+
+
+def test_build_urdf_writes_only_under_out(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["build-urdf", "--out", "models"]) == 0
+    written = [Path(line) for line in capsys.readouterr().out.splitlines()]
+    assert written and all(p.resolve().parent == (tmp_path / "models").resolve() for p in written)
+    assert {p.name for p in tmp_path.iterdir()} == {"models"}

@@ -160,7 +160,7 @@ class Morphology:
                     raise MorphologyError(
                         f"{x:g} {unit} is implausible for a bird (|value| expected in "
                         f"[{lo:g}, {hi:g}] {unit}); if it is really meant, add "
-                        "'allow_implausible = true' at the top of the species TOML (or pass "
+                        "'allow_implausible = true' at the top of the species TOML (or give a job "
                         "--allow-implausible)", source=src, field=fld, value=v)
 
     # ---- derived quantities -------------------------------------------------------------
@@ -299,7 +299,7 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
     if not (allow or allow_implausible or lo <= m <= hi):  # before the power laws use it
         raise MorphologyError(f"{m:g} kg is implausible for a bird (expected in [{lo:g}, "
                               f"{hi:g}] kg); if it is really meant, add 'allow_implausible = "
-                              "true' at the top of the species TOML (or pass "
+                              "true' at the top of the species TOML (or give a job "
                               "--allow-implausible)", source=src, field="mass.total", value=m)
     v = lambda s, k: values[(s, k)]  # noqa: E731
     try:
