@@ -225,15 +225,15 @@ class GroundOptions:
         in_range(self.dt_s, "--dt (dt_s)", 1e-7, 1e-3, unit="s", advice="the paper's RK4 step is 1e-5 s")
         for value, option, check in (
                 (self.cutoff_hz, "--cutoff-hz (cutoff_hz)", positive),
-                (self.foot_stiffness, "--foot-stiffness (foot_stiffness)", positive),
-                (self.foot_damping, "--foot-damping (foot_damping)", non_negative),
+                (self.foot_stiffness, "--foot-stiffness", positive),
+                (self.foot_damping, "--foot-damping", non_negative),
                 (self.armature, "armature", non_negative),
                 (self.t_end_s, "t_end_s", positive)):
             if value is not None:
                 check(value, option)
         positive(self.joint_damping_ratio, "joint_damping_ratio")
-        for value, option, check in ((self.joint_stiffness, "--joint-stiffness (joint_stiffness)", positive),
-                                     (self.joint_damping, "--joint-damping (joint_damping)", non_negative)):
+        for value, option, check in ((self.joint_stiffness, "--joint-stiffness", positive),
+                                     (self.joint_damping, "--joint-damping", non_negative)):
             for v in (value.values() if isinstance(value, dict) else
                       () if value is None else (value,)):
                 check(v, option)
