@@ -21,7 +21,7 @@ def test_urdf_dir_has_exactly_the_committed_variants():
 def test_committed_urdf_is_current(species, variant):
     path = urdf_path(species, variant)
     assert path.read_text() == urdf_string(load_species(species), variant), (
-        f"{path} is stale: run `avianid build-urdf`")
+        f"{path} is stale: run `avianid build-urdf --in-package`")
 
 
 @pytest.mark.parametrize("species,variant", CASES, ids=lambda x: getattr(x, "suffix", x) or "default")
