@@ -193,19 +193,25 @@ def perch_options(args):
                         sample_step_s=args.sample_step, aero=bool(args.aero))
 
 
-def _cmd_perch(args) -> int:
+def _run_and_print(args, options, summary) -> int:
+    """Run one perch or ground job (``--out`` checked first) and print its JSON or summary."""
     from .jobs.run import run_job
-    from .jobs.summaries import format_perch
 
     _output(args, "--out", directory=True)
-    info = run_job(perch_options(args), out=args.out, figures=_figures, force=args.force).info
+    info = run_job(options, out=args.out, figures=_figures, force=args.force).info
     if args.json:
         print_json(info)
         return 0
-    print(format_perch(info))
+    print(summary(info))
     if args.out:
         print(f"  wrote {args.out}/ (timeseries.csv, run.json, figures)")
     return 0
+
+
+def _cmd_perch(args) -> int:
+    from .jobs.summaries import format_perch
+
+    return _run_and_print(args, perch_options(args), format_perch)
 
 
 def _stiffness(text: str):
@@ -259,18 +265,9 @@ def ground_options(args, stiffness=None):
 
 
 def _cmd_ground(args) -> int:
-    from .jobs.run import run_job
     from .jobs.summaries import format_ground
 
-    _output(args, "--out", directory=True)
-    info = run_job(ground_options(args), out=args.out, figures=_figures, force=args.force).info
-    if args.json:
-        print_json(info)
-        return 0
-    print(format_ground(info))
-    if args.out:
-        print(f"  wrote {args.out}/ (timeseries.csv, run.json, figures)")
-    return 0
+    return _run_and_print(args, ground_options(args), format_ground)
 
 
 # ---- replay / bench / reproduce ---------------------------------------------------------
