@@ -182,7 +182,8 @@ def ground_options(args, stiffness=None):
                          integrator=args.integrator, dt_s=args.dt, actuation=args.actuation,
                          joint_stiffness=args.joint_stiffness, joint_damping=args.joint_damping,
                          feedforward=bool(args.feedforward), foot_stiffness=args.foot_stiffness,
-                         foot_damping=args.foot_damping, aero=bool(args.aero))
+                         foot_damping=args.foot_damping, aero=bool(args.aero),
+                         friction=getattr(args, "friction", "paper"), mu=getattr(args, "mu", 1.0))
 
 
 def _cmd_ground(args) -> int:
@@ -257,7 +258,7 @@ def _cmd_reproduce(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     from .dynamics.actuation import ACTUATION_MODES
-    from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M
+    from .dynamics.contact import FRICTION_LAWS, STIFFNESS_PRESETS_N_PER_M
     from .model.urdf import FOOT_MODELS
     from .simulate import INTEGRATOR_CHOICES
 
@@ -345,6 +346,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="default: rk4 for the paper's model, adaptive (implicit Radau) when "
                    "joints are pd/elastic or the foot is articulated (those runs are stiff)")
     s.add_argument("--dt", type=float, default=1e-5, help="RK4 step [s] (paper: 1e-5)")
+    s.add_argument("--friction", choices=tuple(FRICTION_LAWS), default="paper",
+                   help="toe friction: " + "; ".join(f"{k}: {v}" for k, v in FRICTION_LAWS.items()))
+    s.add_argument("--mu", type=float, default=1.0,
+                   help="friction coefficient of --friction coulomb [-] (default 1)")
     s.add_argument("--actuation", choices=ACTUATION_MODES, default="kinematic",
                    help="leg joints follow the kinematics exactly (the paper's), by PD "
                    "tracking, or through series-elastic springs")

@@ -18,10 +18,12 @@ from .aero import (
     wing_strip_kinematics,
 )
 from .contact import (
+    FRICTION_LAWS,
     STIFFNESS_PRESETS_N_PER_M,
     ContactLaw,
     SpringDamperContact,
     contact_stiffness,
+    ground_contact,
 )
 from .inverse import (
     support_reactions,
@@ -36,6 +38,8 @@ __all__ = [
     "contact_stiffness",
     "ContactLaw",
     "drive_torque",
+    "FRICTION_LAWS",
+    "ground_contact",
     "fastest_time_scale_s",
     "passive_torque",
     "PassiveJoint",

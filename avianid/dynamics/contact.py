@@ -23,9 +23,13 @@ only while the point penetrates the ground::
 
 The normal force never pulls: once the spring-damper would pull (fast separation) it is
 zero even while delta > 0.  The friction acts on every penetrating point, loaded or not.
-(Switching it off with the normal force instead makes the unloading surface f_n = 0
+Two alternative friction laws keep the same normal force (``friction``, see
+:data:`FRICTION_LAWS`): "loaded" acts only while f_n > 0, and "coulomb" saturates the
+damper at mu f_n (so it too vanishes with the load, continuously).
+(Switching it off with the normal force -- the "loaded" law -- makes the unloading surface f_n = 0
 attractive from both sides -- friction on pushes f_n down, friction off lets it rise --
-a chattering sliding mode that stalls any integrator that resolves it.)  One consequence:
+a chattering sliding mode that stalls any integrator that resolves it.)  One consequence
+of the paper's law:
 for about c / k seconds after a toe unloads it still penetrates and its friction still
 acts, so the CoM is not exactly ballistic right after take-off (f_n -> 0).  On a test
 jumper this changed the CoM velocity by 0.04 % / 0.05 deg on firm ground (40 kN/m) and by
@@ -51,6 +55,16 @@ STIFFNESS_PRESETS_N_PER_M: dict[str, float] = {
 DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M = 1.0e3
 """The paper's friction actuator damping [N s/m] (section 3)."""
 
+FRICTION_LAWS: dict[str, str] = {
+    "paper": "the paper's damper, f_t = -c_t v_t while the toe is below the surface (no limit)",
+    "loaded": "the damper only while the normal force is positive",
+    "coulomb": "the damper saturated at mu f_n (regularised Coulomb; mu: friction_coefficient)",
+}
+"""Tangential (friction) laws of :class:`SpringDamperContact`, name -> what it does."""
+
+DEFAULT_FRICTION_COEFFICIENT = 1.0
+"""Coulomb friction coefficient mu [-] of the "coulomb" law unless given."""
+
 
 def contact_stiffness(value: str | float) -> float:
     """Ground stiffness [N/m] from a preset name ("soft", "firm", "hard") or a number.
@@ -75,6 +89,19 @@ def contact_stiffness(value: str | float) -> float:
     if not (math.isfinite(k) and k > 0.0):
         raise InputError(f"stiffness must be finite and > 0 N/m, got {value!r}", field="stiffness", value=value)
     return k
+
+
+def ground_contact(stiffness: str | float = "firm", friction: str = "paper",
+                   mu: float = DEFAULT_FRICTION_COEFFICIENT) -> SpringDamperContact:
+    """The ground's contact law from a stiffness (preset or N/m), a friction law name
+    (:data:`FRICTION_LAWS`) and the Coulomb coefficient mu [-] (used by "coulomb")."""
+    return SpringDamperContact(stiffness_n_per_m=contact_stiffness(stiffness), friction=friction,
+                               friction_coefficient=mu)
+
+
+def _unresolved_forces(penetration, penetration_rate, tangential_velocity):
+    raise InputError("damping is unresolved; call resolved(total_mass_kg, n_contacts) first",
+                     field="damping_n_s_per_m")
 
 
 def _is_real(x) -> bool:
@@ -122,11 +149,17 @@ class SpringDamperContact:
         points, i.e. the whole body bouncing vertically on all its springs in parallel
         is critically damped.  :meth:`resolved` fills it in once the mass is known.
     tangential_damping_n_s_per_m:  c_t, friction actuator damping [N s/m] (paper: 1e3).
+    friction:  the tangential law, one of :data:`FRICTION_LAWS`: "paper" (default),
+        "loaded" (f_t = -c_t v_t only while f_n > 0) or "coulomb"
+        (f_t = clip(-c_t v_t, -mu f_n, mu f_n)).
+    friction_coefficient:  mu [-] of the "coulomb" law (> 0; ignored by the others).
     """
 
     stiffness_n_per_m: float = STIFFNESS_PRESETS_N_PER_M["firm"]
     damping_n_s_per_m: float | None = None
     tangential_damping_n_s_per_m: float = DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M
+    friction: str = "paper"
+    friction_coefficient: float = DEFAULT_FRICTION_COEFFICIENT
 
     def __post_init__(self) -> None:
         k = self.stiffness_n_per_m
@@ -144,6 +177,11 @@ class SpringDamperContact:
             raise InputError(
                 f"must be finite and >= 0 N s/m, got {ct!r}", field="tangential_damping_n_s_per_m", value=ct
             )
+        if self.friction not in FRICTION_LAWS:
+            raise UnknownNameError("friction law", str(self.friction), FRICTION_LAWS)
+        mu = self.friction_coefficient
+        if not (_is_real(mu) and math.isfinite(mu) and mu > 0):
+            raise InputError(f"must be finite and > 0, got {mu!r}", field="friction_coefficient", value=mu)
 
     def resolved(self, total_mass_kg: float, n_contacts: int) -> SpringDamperContact:
         """Fill in critical damping for m_toe = total_mass_kg / n_contacts."""
@@ -158,21 +196,38 @@ class SpringDamperContact:
         c = critical_damping(self.stiffness_n_per_m, total_mass_kg / n_contacts)
         return replace(self, damping_n_s_per_m=c)
 
-    def forces(self, penetration, penetration_rate, tangential_velocity):
-        """(f_t, f_n) [N] for penetration [m], its rate [m/s], tangential velocity [m/s].
+    @property
+    def forces(self):
+        """f(penetration [m], its rate [m/s], tangential velocity [m/s]) -> (f_t, f_n) [N].
 
-        Pure arithmetic with boolean masks, so it works on floats and on arrays.
+        The kernel of the friction law (chosen once here, not per call).  Pure arithmetic
+        with boolean masks, so it works on floats and on arrays.
         """
-        c = self.damping_n_s_per_m
-        if c is None:
-            raise InputError(
-                "damping is unresolved; call resolved(total_mass_kg, n_contacts) first",
-                field="damping_n_s_per_m",
-            )
+        if self.damping_n_s_per_m is None:
+            return _unresolved_forces
+        return getattr(self, f"_forces_{self.friction}")
+
+    def _forces_paper(self, penetration, penetration_rate, tangential_velocity):
         inside = penetration > 0.0
-        f_n = self.stiffness_n_per_m * penetration + c * penetration_rate
+        f_n = self.stiffness_n_per_m * penetration + self.damping_n_s_per_m * penetration_rate
         f_n = f_n * ((f_n > 0.0) & inside)
         f_t = -self.tangential_damping_n_s_per_m * tangential_velocity * inside
+        return f_t, f_n
+
+    def _forces_loaded(self, penetration, penetration_rate, tangential_velocity):
+        f_n = self.stiffness_n_per_m * penetration + self.damping_n_s_per_m * penetration_rate
+        loaded = (f_n > 0.0) & (penetration > 0.0)
+        f_n = f_n * loaded
+        f_t = -self.tangential_damping_n_s_per_m * tangential_velocity * loaded
+        return f_t, f_n
+
+    def _forces_coulomb(self, penetration, penetration_rate, tangential_velocity):
+        f_n = self.stiffness_n_per_m * penetration + self.damping_n_s_per_m * penetration_rate
+        f_n = f_n * ((f_n > 0.0) & (penetration > 0.0))
+        cap = self.friction_coefficient * f_n
+        f = -self.tangential_damping_n_s_per_m * tangential_velocity
+        # clip(f, -cap, cap) with masks (floats and arrays alike); cap = 0 without load
+        f_t = f + (cap - f) * (f > cap) + (-cap - f) * (f < -cap)
         return f_t, f_n
 
     def static_penetration(self, normal_force_n: float) -> float:

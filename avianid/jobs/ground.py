@@ -156,7 +156,7 @@ def run_ground(bird: BirdModel, motion, stiffness: str | float = "firm",
 CLI_OPTION_OF = {"stiffness": "--joint-stiffness", "joint_stiffness": "--joint-stiffness",
                  "damping": "--joint-damping", "actuation": "--actuation", "mode": "--actuation",
                  "stiffness_n_m_per_rad": "--foot-stiffness",
-                 "damping_n_m_s_per_rad": "--foot-damping"}
+                 "damping_n_m_s_per_rad": "--foot-damping", "friction_coefficient": "--mu"}
 
 
 @dataclass(frozen=True)
@@ -182,6 +182,9 @@ class GroundOptions:
     aero: blade-element wing aerodynamics (still air) as external forces; needs wings and a
         trial with wing motion.
     t_end_s: end of the run [s]; None: the end of the kinematics.
+    friction: the toes' friction law, "paper" | "loaded" | "coulomb"
+        (:data:`avianid.dynamics.contact.FRICTION_LAWS`).
+    mu: the "coulomb" law's friction coefficient [-].
     """
 
     kinematics: str | Path | None = None
@@ -201,6 +204,8 @@ class GroundOptions:
     foot_damping: float | None = None
     aero: bool = False
     t_end_s: float | None = None
+    friction: str = "paper"
+    mu: float = 1.0
 
     @property
     def dynamic(self) -> bool:
@@ -283,7 +288,12 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
     settings = SimulationSettings(integrator=options.resolved_integrator(), dt_s=options.dt_s,
                                   t_end_s=options.t_end_s)
     k = options.stiffness
-    result = _named_for_the_cli(run_ground, bird, motion, k, settings, aero=aero, **extra)
+    contact = k
+    if (options.friction, options.mu) != ("paper", 1.0):
+        from ..dynamics.contact import ground_contact
+
+        contact = _named_for_the_cli(ground_contact, k, options.friction, options.mu)
+    result = _named_for_the_cli(run_ground, bird, motion, contact, settings, aero=aero, **extra)
     act = extra.get("actuation")
     toe_off = trial.toe_off_time_s if trial is not None else None
     info = {"job": "ground", "species": bird.morphology.name,
@@ -299,6 +309,9 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
                              if opts.foot != "rigid" else None),
             "aero": aero is not None,
             "stiffness_n_per_m": result.simulation.contact.stiffness_n_per_m,
+            "friction": result.simulation.contact.friction,
+            "mu": (result.simulation.contact.friction_coefficient
+                   if result.simulation.contact.friction == "coulomb" else None),
             "experimental_toe_off_time_s": toe_off, "model_options": opts.to_dict(),
             **result.summary}
     return GroundJob(options=options, info=info, result=result, toe_off_time_s=toe_off)

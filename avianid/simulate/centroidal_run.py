@@ -18,7 +18,7 @@ from ..dynamics.contact import ContactLaw
 from .centroidal import _Engine, _make_dynamics, _Prescribed
 from .monitor import RunMonitor
 from .result import assemble_result, ground_wrench
-from .switching import loaded_mask, locate_linear
+from .switching import contact_mode, locate_linear
 
 
 class _CentroidalRun:
@@ -194,7 +194,7 @@ def rk4_unrolled(run: _CentroidalRun, t0: float, t1: float, s0: tuple) -> None:
         k1 = f(x, y, th, vx, vy, w, pa, ga, aux)
         check(t, aux)
         track(aux)
-        mask = loaded_mask(aux)
+        mask = contact_mode(aux)
         if prev_mask is None:
             prev_mask = mask
         elif mask != prev_mask:

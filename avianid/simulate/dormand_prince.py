@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from .monitor import output_grid
-from .switching import bisect_switch, contact_mode, loaded_mask, record_transition
+from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _Table
 
 
@@ -215,6 +215,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             if new_loaded != loaded:
                 record_transition(run, t + tau_r, s_x, auxx)
                 loaded = new_loaded
+            record_surface(run, t + tau_r, s_x, auxx)
             mon.check_contacts(t_x, auxx)
             mon.track_peak(auxx)
             t, s, k1, g1, aux1, mode = t_x, s_x, kx, gx, auxx, contact_mode(auxx)

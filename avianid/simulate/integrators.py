@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import UnknownNameError
 from .dormand_prince import dp5
 from .radau import radau
-from .switching import SwitchingRun, loaded_mask, locate_linear
+from .switching import SwitchingRun, contact_mode, locate_linear
 
 ADAPTIVE = "adaptive"
 INTEGRATOR_CHOICES: tuple[str, ...] = ("rk4", ADAPTIVE)
@@ -81,7 +81,7 @@ def rk4(run: FixedStepRun, t0: float, t1: float, s0: np.ndarray) -> None:
         k1 = f(s, nodes[j], aux)
         mon.check_contacts(t, aux)
         mon.track_peak(aux)
-        mask = loaded_mask(aux)
+        mask = contact_mode(aux)
         if prev_mask is None:
             prev_mask = mask
         elif mask != prev_mask:

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from .monitor import output_grid
-from .switching import bisect_switch, contact_mode, loaded_mask, record_transition
+from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _ReferenceTable
 
 
@@ -118,6 +118,8 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
             if new_loaded != loaded:
                 record_transition(run, tb, sb, auxb)
                 loaded = new_loaded
+            if restart:
+                record_surface(run, tb, sb, auxb)
             mon.check_contacts(tb, auxb)
             mon.track_peak(auxb)
             run.check_state(tb, sb)

@@ -33,8 +33,26 @@ class SimulationSummary:
     whole-body CoM velocity there (angle = atan2(vy, vx), degrees above the horizontal);
     body pitch and its rate are those of ``body_frame``.  peak_vertical_force_over_weight:
     largest net vertical ground force over the integration steps and output samples /
-    weight.  max_slip_over_toe_length: largest tangential displacement of a toe during one
-    loaded episode (sampled at the output step) / toe length.  dynamics_evaluations counts
+    weight, and at the contact events (just after each change of the loaded set, where
+    a touching-down toe's damper makes the force jump); peak_vertical_force_located says
+    which gave the peak ("contact event", "integration step" or "output sample") and
+    peak_vertical_force_time_s when (None for an integration step).
+    peak_horizontal_force_over_weight: largest |net horizontal ground force| / weight over
+    the output samples and the contact events (located and timed likewise).
+    max_slip_over_toe_length: largest tangential displacement of a toe during one
+    loaded episode (sampled at the output step) / toe length; max_slip_per_toe_over_toe_length
+    the same per contact frame.
+
+    Free flight (flight_*): the first instant from which no toe is below the surface to
+    the end of the run, so that no contact law acts any more (located as an event, like the
+    contact switches).  flight_speed_m_s / flight_angle_deg: the free-flight (ballistic)
+    CoM velocity carried back to the take-off instant, v(t_flight) - g (t_flight - t_take_off),
+    so that the difference from take_off_* is what the toes did after unloading, not
+    gravity; flight_start_speed_m_s / flight_start_angle_deg: the CoM velocity at the flight
+    start itself; flight_pitch_rate_deg_s: the body pitch rate there [deg/s].  Under the
+    paper's friction law a toe still below the surface after
+    take-off keeps being pushed by its damper, so flight_* differ from take_off_*; None
+    without take-off or when a toe stays below the surface.  dynamics_evaluations counts
     every evaluation of the dynamics kernel by the integrator (event location included,
     the output pass not).  actuation: "kinematic", "pd" or "elastic"
     (:mod:`avianid.dynamics.actuation`); tracking_rms_deg / tracking_max_deg: RMS and largest
@@ -60,6 +78,18 @@ class SimulationSummary:
     actuation: str = "kinematic"
     tracking_rms_deg: float = 0.0
     tracking_max_deg: float = 0.0
+    flight_start_time_s: float | None = None
+    flight_speed_m_s: float | None = None
+    flight_angle_deg: float | None = None
+    flight_pitch_rate_deg_s: float | None = None
+    flight_start_speed_m_s: float | None = None
+    flight_start_angle_deg: float | None = None
+    peak_vertical_force_located: str = "integration step"
+    peak_vertical_force_time_s: float | None = None
+    peak_horizontal_force_over_weight: float | None = None
+    peak_horizontal_force_located: str | None = None
+    peak_horizontal_force_time_s: float | None = None
+    max_slip_per_toe_over_toe_length: dict | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready dict (None for absent values, lists for tuples)."""
@@ -71,12 +101,24 @@ class SimulationSummary:
             "take_off_angle_deg",
             "body_pitch_at_take_off_deg",
             "pitch_rate_at_take_off_deg_s",
+            "flight_start_time_s",
+            "flight_speed_m_s",
+            "flight_angle_deg",
+            "flight_pitch_rate_deg_s",
+            "flight_start_speed_m_s",
+            "flight_start_angle_deg",
             "rear_toe_off_time_s",
             "stutter",
             "stutter_times_s",
             "tipping_time_s",
             "peak_vertical_force_over_weight",
+            "peak_vertical_force_located",
+            "peak_vertical_force_time_s",
+            "peak_horizontal_force_over_weight",
+            "peak_horizontal_force_located",
+            "peak_horizontal_force_time_s",
             "max_slip_over_toe_length",
+            "max_slip_per_toe_over_toe_length",
             "dynamics_evaluations",
             "wall_time_s",
             "integrator",
@@ -93,6 +135,8 @@ class SimulationSummary:
                 v = int(v)
             elif isinstance(v, (float, np.floating)):
                 v = float(v) if math.isfinite(v) else None
+            elif isinstance(v, dict):
+                v = {k: float(x) for k, x in v.items()}
             d[key] = v
         return d
 
@@ -242,15 +286,21 @@ def assemble_result(
     log = run.log
     loaded0 = tuple(e[4] > 0.0 for e in aux0)
     timeline = contact_timeline(names, loaded0, log.transitions, rear, front)
-    peak = max(float(np.max(series["grf"][:, 1])), run.peak_fy) / (mass_kg * G)
-    slip = _max_slip(run, t_out, series, loaded0, tuple(e[0] for e in aux0))
+    weight = mass_kg * G
+    peaks = _peaks(series, log, run.peak_fy)
+    slips = _max_slip(run, t_out, series, loaded0, tuple(e[0] for e in aux0))
     t_to = timeline.take_off_time_s
     to = dict(speed=None, angle=None, pitch=None, rate=None)
+    flight = dict(speed=None, angle=None, pitch=None, rate=None, start_speed=None, start_angle=None)
+    t_flight = None
     if t_to is not None:
         k = len(log.transitions) - 1
         while k >= 0 and log.transitions[k].time_s != t_to:
             k -= 1
         to = take_off_figures(log.states[k], t_to)
+        t_flight, s_flight = _flight_start(log, aux0, t_to, log.states[k])
+        if t_flight is not None:
+            flight = _ballistic_at_take_off(take_off_figures(s_flight, t_flight), t_flight - t_to)
     summary = SimulationSummary(
         took_off=t_to is not None,
         take_off_time_s=t_to,
@@ -262,11 +312,23 @@ def assemble_result(
         stutter=bool(timeline.stutter_times_s),
         stutter_times_s=timeline.stutter_times_s,
         tipping_time_s=timeline.tipping_time_s,
-        peak_vertical_force_over_weight=peak,
-        max_slip_over_toe_length=slip / run.toe_length,
+        peak_vertical_force_over_weight=peaks["fy"][0] / weight,
+        peak_vertical_force_located=peaks["fy"][1],
+        peak_vertical_force_time_s=peaks["fy"][2],
+        peak_horizontal_force_over_weight=peaks["fx"][0] / weight,
+        peak_horizontal_force_located=peaks["fx"][1],
+        peak_horizontal_force_time_s=peaks["fx"][2],
+        max_slip_over_toe_length=max(slips) / run.toe_length,
+        max_slip_per_toe_over_toe_length={n: x / run.toe_length for n, x in zip(names, slips, strict=True)},
         dynamics_evaluations=int(run.evaluations),
         wall_time_s=_time.perf_counter() - wall0,
         integrator=run.settings.integrator,
+        flight_start_time_s=t_flight,
+        flight_speed_m_s=flight["speed"],
+        flight_angle_deg=flight["angle"],
+        flight_pitch_rate_deg_s=flight["rate"],
+        flight_start_speed_m_s=flight["start_speed"],
+        flight_start_angle_deg=flight["start_angle"],
         **({} if summary_extra is None else summary_extra(t_to)),
     )
     return SimulationResult(
@@ -282,13 +344,61 @@ def assemble_result(
     )
 
 
-def _max_slip(run: RunMonitor, t_out, series, loaded0, x0) -> float:
-    """Largest |x_toe - x_toe at load-up| over loaded output samples [m]."""
+def _ballistic_at_take_off(figures: dict, dt_s: float) -> dict:
+    """Flight figures at the flight start, dt_s [s] after take-off, with the CoM velocity
+    also carried back along the ballistic path to the take-off instant (speed, angle)."""
+    a = math.radians(figures["angle"])
+    vx = figures["speed"] * math.cos(a)
+    vy = figures["speed"] * math.sin(a) + G * dt_s
+    return dict(figures, start_speed=figures["speed"], start_angle=figures["angle"],
+                speed=math.hypot(vx, vy), angle=math.degrees(math.atan2(vy, vx)))
+
+
+def _flight_start(log, aux0, t_to: float, s_to):
+    """(time [s], state) from which no contact is below the surface to the end of the
+    run, at or after take-off t_to; (None, None) if a contact stays below it."""
+    below = tuple(e[1] < 0.0 for e in aux0)
+    t_clear, s_clear = None, None
+    for t_k, below_k, s_k in log.surface:
+        if any(below) and not any(below_k):  # the last toe left the surface
+            t_clear, s_clear = t_k, s_k
+        below = below_k
+    if any(below):
+        return None, None
+    if t_clear is None or t_clear < t_to:
+        return t_to, s_to  # already clear of the surface when the last toe unloaded
+    return t_clear, s_clear
+
+
+def _peaks(series, log, peak_fy_steps: float) -> dict:
+    """Largest net vertical and |horizontal| ground force [N] with where each was found
+    and when: {"fy": (value, located, time or None), "fx": (...)}."""
+    t = series["t"]
+    grf = series["grf"]
+    out = {}
+    for key, col, step_value in (("fy", 1, peak_fy_steps), ("fx", 0, -math.inf)):
+        values = np.abs(grf[:, col]) if key == "fx" else grf[:, col]
+        i = int(np.argmax(values))
+        best = (float(values[i]), "output sample", float(t[i]))
+        for tr, forces in zip(log.transitions, log.forces, strict=True):
+            f = sum(fc[col] for fc in forces)
+            f = abs(f) if key == "fx" else f
+            if f > best[0]:
+                best = (float(f), "contact event", float(tr.time_s))
+        if step_value > best[0]:
+            best = (float(step_value), "integration step", None)
+        out[key] = best
+    return out
+
+
+def _max_slip(run: RunMonitor, t_out, series, loaded0, x0) -> list[float]:
+    """Per contact, largest |x_toe - x_toe at load-up| over loaded output samples [m]."""
     pos = series["contact_position"][:, :, 0]
     fn = series["contact_force"][:, :, 1]
     log = run.log
-    worst = 0.0
+    worsts = []
     for i in range(run.nc):
+        worst = 0.0
         starts_t = [-math.inf] if loaded0[i] else []
         starts_x = [x0[i]] if loaded0[i] else []
         prev = loaded0[i]
@@ -298,6 +408,7 @@ def _max_slip(run: RunMonitor, t_out, series, loaded0, x0) -> float:
                 starts_x.append(xs[i])
             prev = tr.loaded[i]
         if not starts_t:
+            worsts.append(worst)
             continue
         on = fn[:, i] > 0.0
         idx = np.searchsorted(np.array(starts_t), t_out, side="right") - 1
@@ -305,4 +416,5 @@ def _max_slip(run: RunMonitor, t_out, series, loaded0, x0) -> float:
         if np.any(ok):
             d = np.abs(pos[ok, i] - np.array(starts_x)[idx[ok]])
             worst = max(worst, float(np.max(d)))
-    return worst
+        worsts.append(worst)
+    return worsts

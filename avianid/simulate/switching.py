@@ -38,6 +38,24 @@ def contact_mode(aux: Sequence) -> int:
     return mask
 
 
+def penetrating_mask(aux: Sequence) -> int:
+    """Bit i set when contact i is below the surface (y < 0)."""
+    mask = 0
+    for i, entry in enumerate(aux):
+        if entry[1] < 0.0:
+            mask |= 1 << i
+    return mask
+
+
+def split_mode(mode: int, nc: int) -> tuple[int, int]:
+    """(loaded mask, penetrating mask) of a :func:`contact_mode`."""
+    loaded = pen = 0
+    for i in range(nc):
+        loaded |= ((mode >> (2 * i)) & 1) << i
+        pen |= ((mode >> (2 * i + 1)) & 1) << i
+    return loaded, pen
+
+
 def bisect_switch(changed: Callable[[float], bool], lo: float, hi: float, width: float) -> tuple[float, float]:
     """Bracket (lo, hi) of the first switch, bisected until hi - lo <= width.
 
@@ -55,13 +73,17 @@ def bisect_switch(changed: Callable[[float], bool], lo: float, hi: float, width:
 
 
 class TransitionLog:
-    """Changes of the loaded set in time order, with the toe x positions [m] and the
-    state at each (the state in the engine's own layout)."""
+    """Changes of the loaded set in time order, with the toe x positions [m], the state
+    (in the engine's own layout) and the contact forces just after each; and the changes
+    of the set of contacts below the surface (``surface``)."""
 
     def __init__(self) -> None:
         self.transitions: list[ContactTransition] = []
         self.toe_x: list[tuple[float, ...]] = []
         self.states: list = []
+        self.forces: list[tuple[tuple[float, float], ...]] = []  # (f_t, f_n) [N] per contact
+        # changes of the set of contacts below the surface: (time [s], flags, state)
+        self.surface: list[tuple[float, tuple[bool, ...], object]] = []
 
     def add(self, t_s: float, aux: Sequence, pitch_rate_rad_s: float, state) -> None:
         """Record the loaded set of ``aux`` at time t_s [s]."""
@@ -69,6 +91,7 @@ class TransitionLog:
         self.transitions.append(ContactTransition(float(t_s), loaded, float(pitch_rate_rad_s)))
         self.toe_x.append(tuple(float(entry[0]) for entry in aux))
         self.states.append(state)
+        self.forces.append(tuple((float(entry[3]), float(entry[4])) for entry in aux))
 
 
 class SwitchingRun(Protocol):
@@ -96,6 +119,14 @@ def record_transition(run: SwitchingRun, t_s: float, s, aux: Sequence) -> None:
     run.log.add(t_s, aux, run.pitch_rate(s), run.frozen_state(s))
 
 
+def record_surface(run: SwitchingRun, t_s: float, s, aux: Sequence) -> None:
+    """Record the set of contacts below the surface at t_s [s], state s, if it changed."""
+    below = tuple(entry[1] < 0.0 for entry in aux)
+    surface = run.log.surface
+    if not surface or surface[-1][1] != below:
+        surface.append((float(t_s), below, run.frozen_state(s)))
+
+
 def record_transitions(run: SwitchingRun, aux_at, ta: float, h: float, mask_a: int, mask_b: int) -> None:
     """Record every change of the loaded set within one step.
 
@@ -118,15 +149,38 @@ def record_transitions(run: SwitchingRun, aux_at, ta: float, h: float, mask_a: i
             break
 
 
-def locate_linear(run: SwitchingRun, ta: float, sa, sb, h: float, mask_a: int, mask_b: int, j: int) -> None:
-    """Fixed-step runs: record the instant(s) in (ta, ta + h] where the loaded set changed.
+def record_surface_changes(run: SwitchingRun, aux_at, ta: float, h: float, pen_a: int, pen_b: int) -> None:
+    """Record every change of the set of contacts below the surface within one step
+    (bisection to 1e-6 of the step, as :func:`record_transitions`)."""
+    lo, cur = 0.0, pen_a
+    for _ in range(run.nc + 1):
+        _, hi = bisect_switch(lambda u, cur=cur: penetrating_mask(aux_at(u)[1]) != cur, lo, 1.0, 1e-6)
+        s, aux = aux_at(hi)
+        record_surface(run, ta + hi * h, s, aux)
+        cur = penetrating_mask(aux)
+        lo = hi
+        if cur == pen_b or hi >= 1.0:
+            break
+
+
+def locate_linear(run: SwitchingRun, ta: float, sa, sb, h: float, mode_a: int, mode_b: int, j: int) -> None:
+    """Fixed-step runs: record the instant(s) in (ta, ta + h] where the loaded set or the
+    set of contacts below the surface changed.
 
     run: the run (its contacts_between interpolates state and motion linearly, so the
     instants are accurate to O(h^2), like the step itself)
     ta: step start [s]
     sa, sb: states at the step's start and end
     h: step length [s]
-    mask_a, mask_b: loaded masks at the step's start and end
+    mode_a, mode_b: :func:`contact_mode` at the step's start and end
     j: grid node index of the step's end (its start is node j - 2)
     """
-    record_transitions(run, lambda u: run.contacts_between(sa, sb, u, j), ta, h, mask_a, mask_b)
+    loaded_a, pen_a = split_mode(mode_a, run.nc)
+    loaded_b, pen_b = split_mode(mode_b, run.nc)
+    def aux_at(u):
+        return run.contacts_between(sa, sb, u, j)
+
+    if loaded_a != loaded_b:
+        record_transitions(run, aux_at, ta, h, loaded_a, loaded_b)
+    if pen_a != pen_b:
+        record_surface_changes(run, aux_at, ta, h, pen_a, pen_b)

@@ -34,7 +34,7 @@ CASE_FORMAT = "avianid-sweep-case/1"
 _SPEC_KEY_OF_OPTION = {"--joint-stiffness": "joint_stiffness", "--joint-damping": "joint_damping",
                        "--actuation": "actuation", "--foot": "foot",
                        "--foot-stiffness": "foot_stiffness", "--foot-damping": "foot_damping",
-                       "--aero": "aerodynamics", "--wings": "wings"}
+                       "--aero": "aerodynamics", "--wings": "wings", "--mu": "mu"}
 
 
 def _model_options(params: Mapping[str, Any]):
@@ -138,7 +138,8 @@ def ground_options(params: Mapping[str, Any]):
         # the rigid foot has no joints: its (defaulted) foot parameters do not apply
         foot_stiffness=params["foot_stiffness"] if articulated else None,
         foot_damping=params["foot_damping"] if articulated else None,
-        aero=params["aerodynamics"], t_end_s=params["t_end_s"])
+        aero=params["aerodynamics"], t_end_s=params["t_end_s"],
+        friction=params["friction"], mu=params["mu"])
 
 
 def ground_case_result(params: Mapping[str, Any]):
@@ -179,6 +180,9 @@ def run_ground_case(params: Mapping[str, Any]) -> dict[str, float]:
         if key == "stutter_times_s":
             out["stutter_count"] = len(value)
             out["first_stutter_time_s"] = value[0] if value else None
+            continue
+        if isinstance(value, dict):  # per contact frame: one column each
+            out.update({f"{key}_{name}": x for name, x in value.items()})
             continue
         out[key] = value
     t_off = res.summary.take_off_time_s

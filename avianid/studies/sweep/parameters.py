@@ -16,6 +16,7 @@ from typing import Any
 
 from ..._paths import KINEMATICS_DIR
 from ...dynamics.actuation import ACTUATION_MODES
+from ...dynamics.contact import FRICTION_LAWS
 from ...errors import AvianidError, InputError, UnknownNameError
 from ...kinematics.synthetic import SYNTHETIC
 from ...model.urdf import FOOT_MODELS
@@ -216,6 +217,12 @@ _PARAMETER_LIST = (
               "events); default: rk4 for the paper's kinematic model, adaptive for a dynamic "
               "run (pd / elastic joints, articulated foot, aerodynamics), which is stiff",
               choices=INTEGRATORS),
+    Parameter("friction", "str", ("ground",),
+              "toe friction law: 'paper' (the damper while below the surface, the paper's), "
+              "'loaded' (only while the normal force is positive) or 'coulomb' (saturated at "
+              "mu times the normal force)", default="paper", choices=tuple(FRICTION_LAWS)),
+    Parameter("mu", "float", ("ground",), "friction coefficient of the 'coulomb' law",
+              default=1.0, positive=True, high=100.0),
     Parameter("dt", "float", ("ground",), "RK4 step", default=1e-5, unit="s",
               positive=True, high=1e-2),
     Parameter("t_end_s", "float", ("ground",),
