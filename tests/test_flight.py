@@ -46,7 +46,7 @@ def test_flight_starts_when_the_last_toe_leaves_the_surface(runs):
 def test_flight_velocity_is_that_of_the_ballistic_samples(runs):
     """After the flight start the CoM is ballistic: every later sample's velocity, carried
     back along v(t) = v_f - g (t - t_f) to the take-off instant, is flight_speed / angle."""
-    for key, r in runs.items():
+    for r in runs.values():
         s = r.summary
         after = r.t > s.flight_start_time_s + 1e-9
         v = r.com_velocity[after].copy()
