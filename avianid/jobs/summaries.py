@@ -70,6 +70,13 @@ def format_ground(info: dict) -> str:
             f"{info['take_off_speed_m_s']:.3f} m/s at {info['take_off_angle_deg']:.1f} deg; "
             f"body pitch {info['body_pitch_at_take_off_deg']:.1f} deg, pitch rate "
             f"{info['pitch_rate_at_take_off_deg_s']:.0f} deg/s")
+        if info.get("flight_start_time_s") is not None:
+            dt_ms = 1e3 * (info["flight_start_time_s"] - info["take_off_time_s"])
+            add(f"  free flight from {info['flight_start_time_s']:.4f} s ({dt_ms:.1f} ms later, no "
+                f"toe below the surface): {info['flight_speed_m_s']:.3f} m/s at "
+                f"{info['flight_angle_deg']:.2f} deg carried back to take-off "
+                f"({100 * (info['flight_speed_m_s'] / info['take_off_speed_m_s'] - 1):+.2f} %, "
+                f"{info['flight_angle_deg'] - info['take_off_angle_deg']:+.2f} deg)")
     else:
         add("  no take-off before the end of the kinematics")
     add(f"  rear toe off: {_when(info['rear_toe_off_time_s'])}; tipping onto the front toe: "
@@ -78,6 +85,13 @@ def format_ground(info: dict) -> str:
     add(f"  stutter: {('yes, at ' + stutters + ' s') if info['stutter'] else 'no'}")
     add(f"  peak vertical force {info['peak_vertical_force_over_weight']:.2f} body weights; "
         f"max slip {100 * info['max_slip_over_toe_length']:.2f} % of the toe length")
+    if info.get("friction") is not None:
+        mu = f", mu {info['mu']:g}" if info.get("mu") is not None else ""
+        where = info.get("peak_vertical_force_located")
+        slips = info.get("max_slip_per_toe_over_toe_length") or {}
+        add(f"  friction {info['friction']}{mu}; peak located at: {where}; peak |F_x| "
+            f"{info.get('peak_horizontal_force_over_weight') or float('nan'):.1f} body weights; slip "
+            + ", ".join(f"{k} {100 * v:.2f} %" for k, v in slips.items()))
     if info["actuation"] != "kinematic":
         add(f"  joints {info['actuation_setting']}: tracking error RMS "
             f"{info['tracking_rms_deg']:.3f} deg, max {info['tracking_max_deg']:.3f} deg")
