@@ -120,3 +120,19 @@ def test_the_laws_on_a_jumping_leg(leg_runs):
     paper = leg_runs["paper"]
     unloaded_below = (paper.contact_force[:, :, 1] == 0.0) & (paper.contact_position[:, :, 1] < 0.0)
     assert np.any(paper.contact_force[:, :, 0][unloaded_below] != 0.0)
+
+
+def test_cli_friction_options_reach_the_run_and_the_json():
+    from .conftest import run_cli
+
+    r = run_cli("ground", "--friction", "coulomb", "--mu", "0.5", "--stiffness", "soft", "--json")
+    assert r.returncode == 0, r.stderr[-2000:]
+    info = json.loads(r.stdout)
+    assert (info["friction"], info["mu"]) == ("coulomb", 0.5)
+    for key in ("flight_start_time_s", "flight_speed_m_s", "flight_angle_deg", "flight_pitch_rate_deg_s"):
+        assert info[key] is not None, key
+    # coulomb: nothing acts after the last toe unloads
+    assert info["flight_speed_m_s"] == pytest.approx(info["take_off_speed_m_s"], rel=1e-6)
+    bad = run_cli("ground", "--friction", "coulomb", "--mu", "0")
+    assert bad.returncode == 2
+    assert bad.stderr.strip().splitlines() == [bad.stderr.strip()] and "--mu" in bad.stderr

@@ -18,7 +18,7 @@ from ..dynamics.contact import ContactLaw
 from .centroidal import _Engine, _make_dynamics, _Prescribed
 from .monitor import RunMonitor
 from .result import assemble_result, ground_wrench
-from .switching import contact_mode, locate_linear
+from .switching import loaded_mask, locate_linear, locate_surface_linear, penetrating_mask
 
 
 class _CentroidalRun:
@@ -179,6 +179,7 @@ def rk4_unrolled(run: _CentroidalRun, t0: float, t1: float, s0: tuple) -> None:
     x, y, th, vx, vy, w = s0
     prev_mask = None
     prev_s = None
+    pen_prev = aux_prev = None
     mon = run.mon
     check = mon.check_contacts
     track = mon.track_peak
@@ -194,12 +195,24 @@ def rk4_unrolled(run: _CentroidalRun, t0: float, t1: float, s0: tuple) -> None:
         k1 = f(x, y, th, vx, vy, w, pa, ga, aux)
         check(t, aux)
         track(aux)
-        mask = contact_mode(aux)
+        mask = loaded_mask(aux)
         if prev_mask is None:
             prev_mask = mask
         elif mask != prev_mask:
             locate_linear(run, t - h, prev_s, (x, y, th, vx, vy, w), h, prev_mask, mask, j)
             prev_mask = mask
+        # the flight start: toes leaving the surface while none is loaded (a toe that
+        # enters the surface loads at once, so nothing is watched while one is loaded)
+        if mask:
+            pen_prev = None
+        elif pen_prev != 0:
+            pen = penetrating_mask(aux)
+            if pen_prev is None:
+                pen_prev = pen if aux_prev is None else penetrating_mask(aux_prev)
+            if pen != pen_prev:
+                locate_surface_linear(run, t - h, prev_s, (x, y, th, vx, vy, w), h, pen_prev, pen, j)
+                pen_prev = pen
+        aux_prev = aux
         if n % dec == 0 or n == n_steps:
             mon.out_t.append(t)
             mon.out_s.append((x, y, th, vx, vy, w))

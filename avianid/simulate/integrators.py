@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import UnknownNameError
 from .dormand_prince import dp5
 from .radau import radau
-from .switching import SwitchingRun, contact_mode, locate_linear
+from .switching import SwitchingRun, loaded_mask, locate_linear, locate_surface_linear, penetrating_mask
 
 ADAPTIVE = "adaptive"
 INTEGRATOR_CHOICES: tuple[str, ...] = ("rk4", ADAPTIVE)
@@ -72,6 +72,7 @@ def rk4(run: FixedStepRun, t0: float, t1: float, s0: np.ndarray) -> None:
     s = np.array(s0, dtype=float)
     prev_mask = None
     prev_s = None
+    pen_prev = aux_prev = None
     for n in range(n_steps + 1):
         j = 2 * n
         t = t0 + n * h if n < n_steps else t1
@@ -81,12 +82,24 @@ def rk4(run: FixedStepRun, t0: float, t1: float, s0: np.ndarray) -> None:
         k1 = f(s, nodes[j], aux)
         mon.check_contacts(t, aux)
         mon.track_peak(aux)
-        mask = contact_mode(aux)
+        mask = loaded_mask(aux)
         if prev_mask is None:
             prev_mask = mask
         elif mask != prev_mask:
             locate_linear(run, t - h, prev_s, s, h, prev_mask, mask, j)
             prev_mask = mask
+        # the flight start: toes leaving the surface while none is loaded (a toe that
+        # enters the surface loads at once, so nothing is watched while one is loaded)
+        if mask:
+            pen_prev = None
+        elif pen_prev != 0:
+            pen = penetrating_mask(aux)
+            if pen_prev is None:
+                pen_prev = pen if aux_prev is None else penetrating_mask(aux_prev)
+            if pen != pen_prev:
+                locate_surface_linear(run, t - h, prev_s, s, h, pen_prev, pen, j)
+                pen_prev = pen
+        aux_prev = aux
         if n % dec == 0 or n == n_steps:
             mon.out_t.append(t)
             mon.out_s.append(s.copy())

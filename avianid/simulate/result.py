@@ -298,7 +298,8 @@ def assemble_result(
         while k >= 0 and log.transitions[k].time_s != t_to:
             k -= 1
         to = take_off_figures(log.states[k], t_to)
-        t_flight, s_flight = _flight_start(log, aux0, t_to, log.states[k])
+        below_at_end = bool(np.any(series["contact_position"][-1, :, 1] < 0.0))
+        t_flight, s_flight = _flight_start(log, below_at_end, t_to, log.states[k])
         if t_flight is not None:
             flight = _ballistic_at_take_off(take_off_figures(s_flight, t_flight), t_flight - t_to)
     summary = SimulationSummary(
@@ -354,20 +355,20 @@ def _ballistic_at_take_off(figures: dict, dt_s: float) -> dict:
                 speed=math.hypot(vx, vy), angle=math.degrees(math.atan2(vy, vx)))
 
 
-def _flight_start(log, aux0, t_to: float, s_to):
+def _flight_start(log, below_at_end: bool, t_to: float, s_to):
     """(time [s], state) from which no contact is below the surface to the end of the
-    run, at or after take-off t_to; (None, None) if a contact stays below it."""
-    below = tuple(e[1] < 0.0 for e in aux0)
-    t_clear, s_clear = None, None
-    for t_k, below_k, s_k in log.surface:
-        if any(below) and not any(below_k):  # the last toe left the surface
-            t_clear, s_clear = t_k, s_k
-        below = below_k
-    if any(below):
+    run, at or after take-off t_to; (None, None) if a contact is below it at the end.
+
+    The last located change of the surface set after take-off that leaves no contact
+    below; the take-off itself if none (the toes left the surface as they unloaded)."""
+    if below_at_end:
         return None, None
-    if t_clear is None or t_clear < t_to:
-        return t_to, s_to  # already clear of the surface when the last toe unloaded
-    return t_clear, s_clear
+    for t_k, below_k, s_k in reversed(log.surface):
+        if t_k < t_to:
+            break
+        if not any(below_k):
+            return t_k, s_k
+    return t_to, s_to
 
 
 def _peaks(series, log, peak_fy_steps: float) -> dict:

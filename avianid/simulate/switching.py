@@ -47,15 +47,6 @@ def penetrating_mask(aux: Sequence) -> int:
     return mask
 
 
-def split_mode(mode: int, nc: int) -> tuple[int, int]:
-    """(loaded mask, penetrating mask) of a :func:`contact_mode`."""
-    loaded = pen = 0
-    for i in range(nc):
-        loaded |= ((mode >> (2 * i)) & 1) << i
-        pen |= ((mode >> (2 * i + 1)) & 1) << i
-    return loaded, pen
-
-
 def bisect_switch(changed: Callable[[float], bool], lo: float, hi: float, width: float) -> tuple[float, float]:
     """Bracket (lo, hi) of the first switch, bisected until hi - lo <= width.
 
@@ -120,11 +111,10 @@ def record_transition(run: SwitchingRun, t_s: float, s, aux: Sequence) -> None:
 
 
 def record_surface(run: SwitchingRun, t_s: float, s, aux: Sequence) -> None:
-    """Record the set of contacts below the surface at t_s [s], state s, if it changed."""
+    """Record the set of contacts below the surface at t_s [s], state s (just after a
+    located change of it)."""
     below = tuple(entry[1] < 0.0 for entry in aux)
-    surface = run.log.surface
-    if not surface or surface[-1][1] != below:
-        surface.append((float(t_s), below, run.frozen_state(s)))
+    run.log.surface.append((float(t_s), below, run.frozen_state(s)))
 
 
 def record_transitions(run: SwitchingRun, aux_at, ta: float, h: float, mask_a: int, mask_b: int) -> None:
@@ -163,24 +153,23 @@ def record_surface_changes(run: SwitchingRun, aux_at, ta: float, h: float, pen_a
             break
 
 
-def locate_linear(run: SwitchingRun, ta: float, sa, sb, h: float, mode_a: int, mode_b: int, j: int) -> None:
-    """Fixed-step runs: record the instant(s) in (ta, ta + h] where the loaded set or the
-    set of contacts below the surface changed.
+def locate_linear(run: SwitchingRun, ta: float, sa, sb, h: float, mask_a: int, mask_b: int, j: int) -> None:
+    """Fixed-step runs: record the instant(s) in (ta, ta + h] where the loaded set changed.
 
     run: the run (its contacts_between interpolates state and motion linearly, so the
     instants are accurate to O(h^2), like the step itself)
     ta: step start [s]
     sa, sb: states at the step's start and end
     h: step length [s]
-    mode_a, mode_b: :func:`contact_mode` at the step's start and end
+    mask_a, mask_b: loaded masks at the step's start and end
     j: grid node index of the step's end (its start is node j - 2)
     """
-    loaded_a, pen_a = split_mode(mode_a, run.nc)
-    loaded_b, pen_b = split_mode(mode_b, run.nc)
-    def aux_at(u):
-        return run.contacts_between(sa, sb, u, j)
+    record_transitions(run, lambda u: run.contacts_between(sa, sb, u, j), ta, h, mask_a, mask_b)
 
-    if loaded_a != loaded_b:
-        record_transitions(run, aux_at, ta, h, loaded_a, loaded_b)
-    if pen_a != pen_b:
-        record_surface_changes(run, aux_at, ta, h, pen_a, pen_b)
+
+def locate_surface_linear(run: SwitchingRun, ta: float, sa, sb, h: float, pen_a: int, pen_b: int,
+                          j: int) -> None:
+    """Fixed-step runs: record the instant(s) in (ta, ta + h] where the set of contacts
+    below the surface changed (pen_a, pen_b: :func:`penetrating_mask` at the step's ends;
+    the other arguments as :func:`locate_linear`)."""
+    record_surface_changes(run, lambda u: run.contacts_between(sa, sb, u, j), ta, h, pen_a, pen_b)

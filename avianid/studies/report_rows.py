@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 @dataclass(frozen=True)
 class Row:
     """One statement: ``paper`` and ``toolkit`` as text, ``agrees`` True/False/None
-    (None: not checkable here), ``criterion`` how agreement was judged."""
+    (None: not checkable here), ``criterion`` how agreement was judged; ``cause``, for a
+    row that does not agree, the measured explanation (or "unexplained: ...")."""
 
     section: str
     statement: str
@@ -17,6 +18,7 @@ class Row:
     toolkit: str
     agrees: bool | None
     criterion: str = ""
+    cause: str = ""
 
 
 @dataclass

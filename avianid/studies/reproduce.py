@@ -25,6 +25,7 @@ from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import build_model, load_bird
 from ..simulate import SimulationSettings
 from .report_rows import Reproduction, Row
+from .reproduce_causes import SLIP_STATEMENT, causes_and_friction, friction_markdown
 from .reproduce_compliance import (
     COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD,
     COMPLIANCE_JOINT_STIFFNESS_OVER_MGL,
@@ -285,6 +286,9 @@ def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
         k = tf > after[0]
         i_pk = int(np.argmax(np.where(k, fy, -np.inf)))
         pk, t_pk = float(fy[i_pk]), float(tf[i_pk])
+        t_exact = S["firm"].peak_vertical_force_time_s
+        if t_exact is not None and t_exact > after[0]:  # the peak located at its contact event
+            pk, t_pk = S["firm"].peak_vertical_force_over_weight, t_exact
         i_st = int(np.argmin(np.abs(tf - after[0])))
         ay_st = float(ay[i_st] / G)
     else:
@@ -345,6 +349,11 @@ def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
     rep.rows.append(Row(sec, "the leg keeps extending after take-off", "extends",
                         f"hip-TMT distance {1000 * l0:.1f} -> {1000 * l1:.1f} mm over the "
                         "20 ms after take-off (firm)", bool(l1 > l0), "distance grows"))
+    slips = {k: S[k].max_slip_over_toe_length for k in STIFFNESSES}
+    rep.rows.append(Row(sec, SLIP_STATEMENT, "< 1 %",
+                        ", ".join(f"{k} {100 * v:.2f} %" for k, v in slips.items())
+                        + " (worst toe, loaded episodes)",
+                        all(v < 0.01 for v in slips.values()), "every stiffness"))
     peak_soft = S["soft"].peak_vertical_force_over_weight
     rep.rows.append(Row("guinea fowl, experiments (Henry et al. 2005)",
                         "peak vertical force of the order of 5.3 body weights", "5.3",
@@ -447,7 +456,7 @@ STEPS = (("stability map", stability_map_rows), ("analytical jumpers", analytic_
 
 def run_reproduction(*, progress: bool = True) -> Reproduction:
     rep = Reproduction()
-    bar = _Progress(7, enabled=progress)
+    bar = _Progress(8, enabled=progress)
     for label, fn in STEPS:
         t0 = time.perf_counter()
         fn(rep)
@@ -469,6 +478,10 @@ def run_reproduction(*, progress: bool = True) -> Reproduction:
     compliance_rows(rep)
     rep.timings_s["joint actuation and articulated foot"] = time.perf_counter() - t0
     bar.step("joint actuation and articulated foot")
+    t0 = time.perf_counter()
+    causes_and_friction(rep, bird, trial)
+    rep.timings_s["friction laws and causes"] = time.perf_counter() - t0
+    bar.step("friction laws and causes")
     return rep
 
 
@@ -496,10 +509,12 @@ def report_markdown(rep: Reproduction, *, files: list[str] = ()) -> str:
         if r.section != section:
             section = r.section
             lines += ["", f"## {section}", "",
-                      "| statement | paper | avianid | agrees | criterion |",
-                      "|---|---|---|---|---|"]
+                      "| statement | paper | avianid | agrees | criterion | cause |",
+                      "|---|---|---|---|---|---|"]
         mark = {True: "yes", False: "**no**", None: "n/a"}[r.agrees]
-        lines.append(f"| {r.statement} | {r.paper} | {r.toolkit} | {mark} | {r.criterion} |")
+        lines.append(f"| {r.statement} | {r.paper} | {r.toolkit} | {mark} | {r.criterion} | {r.cause} |")
+    if rep.results.get("friction_laws"):
+        lines += friction_markdown(rep.results["friction_laws"])
     lines += ["", "## Timings", ""]
     lines += [f"- {k}: {v:.1f} s" for k, v in rep.timings_s.items()]
     if files:
