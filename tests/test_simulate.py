@@ -747,3 +747,29 @@ def test_integrator_registry_names_are_what_the_settings_accept():
     assert sorted(err.value.valid) == sorted(INTEGRATOR_CHOICES)
     for choice in INTEGRATOR_CHOICES:
         assert choice in str(err.value)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "adaptive"])
+def test_impact_peak_is_located_at_the_touch_down(block_model, integrator):
+    """A level block dropped from h onto critically damped toe springs: the force jumps to
+    2 c sqrt(2 g h) at touch-down and falls at once after it (k < 2 c^2 / m per toe), so
+    the exact peak is the touch-down's, between integration steps.  The adaptive run
+    locates it on its dense output; RK4's linear interpolant across the impact step reads
+    the touch-down velocity O(a h / v) low, so there the step value (within 1e-3) wins."""
+    k, h = 4e4, 0.002
+    c = 2.0 * math.sqrt(k * 0.5)  # critical damping on the half mass each toe carries
+    st = SimulationSettings(integrator=integrator, dt_s=2e-5, output_step_s=1e-3)
+    r = simulate(block_model, Locked((), (), t_end=0.05), k, settings=st,
+                 initial_state=np.array([0.0, h, 0.0, 0.0, 0.0, 0.0]), body_frame=None)
+    s = r.summary
+    expected = 2.0 * c * math.sqrt(2.0 * G * h) / G
+    assert s.peak_vertical_force_over_weight > np.max(r.grf[:, 1]) / G
+    touch_down = r.events[0]
+    assert touch_down.kind == "touch_down"
+    assert touch_down.time_s == pytest.approx(math.sqrt(2.0 * h / G), abs=1e-6)
+    if integrator == "adaptive":
+        assert s.peak_vertical_force_located == "contact event"
+        assert s.peak_vertical_force_time_s == touch_down.time_s
+        assert s.peak_vertical_force_over_weight == pytest.approx(expected, rel=1e-6)
+    else:
+        assert s.peak_vertical_force_over_weight == pytest.approx(expected, rel=1e-3)
