@@ -136,3 +136,12 @@ def test_cli_friction_options_reach_the_run_and_the_json():
     bad = run_cli("ground", "--friction", "coulomb", "--mu", "0")
     assert bad.returncode == 2
     assert bad.stderr.strip().splitlines() == [bad.stderr.strip()] and "--mu" in bad.stderr
+
+
+def test_loaded_law_refuses_the_adaptive_integrator():
+    """The load-switched damper chatters on f_n = 0: an error naming the fix, not a stall."""
+    model = planar_model(leg_xml())
+    st = SimulationSettings(integrator="adaptive")
+    with pytest.raises(InputError, match="rk4") as err:
+        simulate(model, jump_motion(), ground_contact("firm", "loaded"), settings=st)
+    assert err.value.field == "friction"

@@ -156,7 +156,8 @@ def run_ground(bird: BirdModel, motion, stiffness: str | float = "firm",
 CLI_OPTION_OF = {"stiffness": "--joint-stiffness", "joint_stiffness": "--joint-stiffness",
                  "damping": "--joint-damping", "actuation": "--actuation", "mode": "--actuation",
                  "stiffness_n_m_per_rad": "--foot-stiffness",
-                 "damping_n_m_s_per_rad": "--foot-damping", "friction_coefficient": "--mu"}
+                 "damping_n_m_s_per_rad": "--foot-damping", "friction_coefficient": "--mu",
+                 "friction": "--friction"}
 
 
 @dataclass(frozen=True)

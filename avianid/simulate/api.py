@@ -148,6 +148,11 @@ def _integrate(run_class, engine, law, settings, local, t0, t1, s0, wall0) -> Si
     toe_length = float(np.linalg.norm(local[front] - local[rear]))
     if not toe_length > 0:
         raise InputError("the rear and front contact points coincide", field="contact_frames")
+    if getattr(law, "friction", None) == "loaded" and settings.integrator != "rk4":
+        # friction on lowers f_n, friction off raises it: f_n = 0 attracts from both sides
+        raise InputError("the 'loaded' friction law chatters where a toe unloads (a sliding "
+                         "mode on f_n = 0) and stalls the adaptive integrator; use the rk4 "
+                         "integrator, or the 'coulomb' law", field="friction", value="loaded")
     run = run_class(engine, law, settings, toe_length)
     integrate = integrator_function(settings.integrator, run.ADAPTIVE_METHOD, run.fast_paths)
     integrate(run, t0, t1, s0)

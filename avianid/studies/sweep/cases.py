@@ -34,7 +34,8 @@ CASE_FORMAT = "avianid-sweep-case/1"
 _SPEC_KEY_OF_OPTION = {"--joint-stiffness": "joint_stiffness", "--joint-damping": "joint_damping",
                        "--actuation": "actuation", "--foot": "foot",
                        "--foot-stiffness": "foot_stiffness", "--foot-damping": "foot_damping",
-                       "--aero": "aerodynamics", "--wings": "wings", "--mu": "mu"}
+                       "--aero": "aerodynamics", "--wings": "wings", "--mu": "mu",
+                       "--friction": "friction"}
 
 
 def _model_options(params: Mapping[str, Any]):
