@@ -206,20 +206,30 @@ def _cmd_replay(args) -> int:
 
     if not (args.html or args.open):
         raise InputError("say what to do: --html FILE and/or --open", field="replay")
-    replay = load_result(args.result_dir).replay
+    import dataclasses
+
+    replays = []
+    for d in args.result_dir:  # the first is drawn in full, the others as labelled ghosts
+        loaded = load_result(d)
+        info = loaded.info
+        replays.append(dataclasses.replace(
+            loaded.replay, label=f"{loaded.replay.label} ({d})", support=info["job"],
+            perch_diameter_m=info.get("perch_diameter_m"),
+            toe_off_time_s=info.get("toe_off_time_s")))
+    replay, ghosts = replays[0], replays[1:]
     from .viz import ReplayStyle, write_static_html
 
-    style = ReplayStyle(fps=args.fps, max_frames=args.max_frames)
+    style = ReplayStyle(fps=args.fps, max_frames=args.max_frames, speed=args.speed)
     if args.html:
-        write_static_html(replay, args.html, style)
+        write_static_html(replay, args.html, style, ghosts=ghosts)
         print(f"wrote {args.html}")
     if args.open:
         import time
 
-        from .viz import LiveViewer
+        from .viz import LiveViewer, draw_replay
 
         with LiveViewer() as viewer:
-            viewer.show(replay, style)
+            draw_replay(viewer.vis, replay, style, ghosts=ghosts)
             print(f"meshcat replay at {viewer.url} (127.0.0.1 only); Ctrl-C to stop")
             try:
                 while True:
@@ -371,12 +381,16 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_ground)
 
     s = sub.add_parser("replay", help="meshcat replay of a perch or ground result directory")
-    s.add_argument("result_dir")
+    s.add_argument("result_dir", nargs="+",
+                   help="result directories; the second and later are drawn as labelled ghosts")
     s.add_argument("--html", help="write a self-contained static HTML replay (opens offline)")
     s.add_argument("--open", action="store_true",
                    help="serve a live meshcat viewer on 127.0.0.1 and wait")
     s.add_argument("--fps", type=float, default=30.0)
     s.add_argument("--max-frames", type=int, default=200)
+    s.add_argument("--speed", type=float, default=None,
+                   help="playback speed as a fraction of real time (0.1: slow motion); "
+                        "default: --fps frames per second")
     s.set_defaults(func=_cmd_replay)
 
     s = sub.add_parser("reproduce", help="the whole paper on the bundled data: figures, CSV, "

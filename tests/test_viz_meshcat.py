@@ -276,8 +276,8 @@ class Scene:
 
     def visible(self, path: str, k: int) -> bool:
         for track in self.clips.get(path, {"tracks": []})["tracks"]:
-            if track["name"] == ".visible":
-                return bool(track["keys"][k]["value"])
+            if track["name"] == ".visible":  # a boolean track holds its last key's value
+                return bool([key for key in track["keys"] if key["time"] <= k][-1]["value"])
         return bool(self.props.get(path, {}).get("visible", True))
 
     def world(self, path: str, k: int = 0) -> np.ndarray:
@@ -347,7 +347,11 @@ def test_perch_and_ground_models_draw_the_same_bird(dove, perch_case):
     ground_scene, summary = _scene(rep, style)
     perch_scene, _ = _scene(replay_from_reactions(perch, traj, reactions), style)
     shapes = [p for p in ground_scene.objects if p.startswith(f"{P}/bird/")]
-    assert len(shapes) == len(dove.visual_model().geometryObjects) == 11
+    urdf = [p for p in shapes if not re.search(r"(_joint[01]|_tip)$", p)]
+    assert len(urdf) == len(dove.visual_model().geometryObjects) == 11
+    # every bone is a capsule: a joint sphere at each end of each of the 10 cylinders,
+    # plus the two toe tips
+    assert len(shapes) == 11 + 2 * 10 + 2
     for path in shapes:
         other = path.replace("/bird/root_joint/", "/bird/universe/")
         for k in range(len(summary["frames"])):
@@ -371,10 +375,12 @@ def _vertices(scene, path) -> np.ndarray:
 def test_overlays_land_where_the_paper_draws_them(perch_case):
     _, reactions, rep = perch_case
     scale = 0.003  # [m per m/s^2]
-    scene, summary = _scene(rep, ReplayStyle(acceleration_scale_s2=scale, max_frames=40))
+    scene, summary = _scene(rep, ReplayStyle(acceleration_scale_s2=scale, max_frames=40,
+                                             arrow_clamp_m=1.0))
     frames = summary["frames"]
     assert len(frames) == 40
-    assert all(len(t["keys"]) == 40 for c in scene.clips.values() for t in c["tracks"])
+    assert all(len(t["keys"]) == 40 for p, c in scene.clips.items() for t in c["tracks"]
+               if "/readout/" not in p)
     assert scene.options["repetitions"] == float("inf")
     c = reactions.contact_point_world
     head = _vertices(scene, f"{P}/acceleration/head/shape")
@@ -387,10 +393,13 @@ def test_overlays_land_where_the_paper_draws_them(perch_case):
         # Black arrow: from the CoG to CoG + scale * R_P/m.
         tip = scene.world(f"{P}/acceleration/head", k) @ head_tip
         np.testing.assert_allclose(tip[:2], g + scale * acc, atol=1e-8)
-        # Red arrow: the support force at the contact; its default scale (acceleration
-        # scale / mass) makes it the acceleration arrow again, since F = m R_P/m.
-        tip = scene.world(f"{P}/force0/head", k) @ head_tip
+        # Red arrow: the support reaction at the contact (the CoP, or the contact while
+        # the grip pulls); its default scale (acceleration scale / mass) makes it the
+        # acceleration arrow again, since R = m R_P/m = the support force.
+        tip = scene.world(f"{P}/reaction/head", k) @ head_tip
         np.testing.assert_allclose(tip[:2], c + scale * acc, atol=1e-8)
+        np.testing.assert_allclose(scale * acc * reactions.mass_kg,
+                                   scale * reactions.force_world[i], atol=1e-9)
         # Green line: from the CoG down to the ground exactly at the contact (TMT joint).
         for e in (0, 1):
             end = scene.world(f"{P}/window_zero_torque/edge{e}", k) @ [1, 0, 0, 1]
@@ -604,3 +613,97 @@ def test_live_server_listens_on_loopback_only_and_stops(perch_case):
     assert not any(os.path.exists(f"/proc/{p}") for p in pids)
     still = {port for ip, port in _listening_sockets().values() if ip == "127.0.0.1"}
     assert not {web_port, zmq_port} & still
+
+
+# ------------------------------------------------------- arrows, perch, legend, readout
+
+
+def test_arrows_follow_the_stated_rule_and_carry_the_clamp_mark(dove, perch_case):
+    """One body weight (and g) = L_max/4 long, clamped at 0.75 L_max with a cross bar."""
+    _, reactions, rep = perch_case
+    scene, summary = _scene(rep, ReplayStyle(max_frames=30))
+    L = dove.morphology.leg_length_max_m
+    head = _vertices(scene, f"{P}/reaction/head/shape")
+    head_tip = np.r_[head[head[:, 0].argmax()], 1.0]
+    weight = reactions.mass_kg * G
+    n_clamped = 0
+    for k, i in enumerate(summary["frames"]):
+        force = reactions.force_world[i]
+        want = np.linalg.norm(force) / weight * L / 4
+        clamped = want > 0.75 * L
+        n_clamped += clamped
+        tip = scene.world(f"{P}/reaction/head", k) @ head_tip
+        start = scene.world(f"{P}/reaction", k)[:2, 3]
+        assert np.linalg.norm(tip[:2] - start) == pytest.approx(min(want, 0.75 * L), rel=1e-8)
+        assert scene.visible(f"{P}/reaction/clamp", k) == bool(clamped)
+    assert 0 < n_clamped < len(summary["frames"])
+    style = ReplayStyle(max_frames=30, arrow_clamp_m=0.1 * L)  # force clamping everywhere
+    scene, summary = _scene(rep, style)
+    assert all(scene.visible(f"{P}/acceleration/clamp", k) for k in range(30))
+
+
+def test_perch_runs_stand_on_a_perch_of_the_trial_diameter(dove, perch_case):
+    traj, reactions, rep = perch_case
+    scene, _ = _scene(rep)
+    assert rep.support == "perch" and f"{P}/ground" not in scene.objects
+    geom = scene.geometry(f"{P}/perch")
+    from avianid.viz.palette import DEFAULT_PERCH_DIAMETER_M
+
+    assert geom["radiusTop"] == pytest.approx(0.5 * DEFAULT_PERCH_DIAMETER_M)
+    rep2 = replay_from_reactions(dove, traj, reactions, perch_diameter_m=0.03)
+    scene2, _ = _scene(rep2)
+    m = scene2.world(f"{P}/perch")
+    assert scene2.geometry(f"{P}/perch")["radiusTop"] == pytest.approx(0.015)
+    # the perch's top is the contact point
+    np.testing.assert_allclose(m[:2, 3] + [0, 0.015], reactions.contact_point_world, atol=1e-12)
+    flat = replay_from_reactions(dove, traj, reactions, grip=False)
+    assert f"{P}/ground" in _scene(flat)[0].objects
+
+
+def test_time_readout_shows_one_image_per_frame_in_step_with_the_animation(perch_case):
+    _, _, rep = perch_case
+    scene, summary = _scene(rep, ReplayStyle(max_frames=12))
+    paths = sorted((p for p in scene.objects if "/readout/" in p),
+                   key=lambda p: int(p.rsplit("/", 1)[1]))
+    assert len(paths) == 12 and f"{P}/legend" in scene.objects
+    for k in range(12):
+        shown = [int(p.rsplit("/", 1)[1]) for p in paths if scene.visible(p, k)]
+        assert shown == [k], (k, shown)
+    from avianid.viz.labels import readout_text
+
+    assert readout_text(0.05, 0.1, 0.1) == "t =   50.0 ms   t/T = 0.50   (x0.1 speed)"
+
+
+def test_speed_sets_the_playback_rate_against_real_time(perch_case):
+    _, _, rep = perch_case
+    _, summary = _scene(rep, ReplayStyle(max_frames=21, speed=0.1))
+    t = summary["times_s"]
+    # 20 frame intervals over (t1 - t0) of bird time play in (t1 - t0) / 0.1 seconds
+    assert 20 / summary["fps"] == pytest.approx((t[-1] - t[0]) / 0.1, rel=1e-12)
+
+
+def test_comparison_draws_ghosts_on_one_time_line(dove, perch_case):
+    traj, reactions, rep = perch_case
+    slow = extension(dove, np.linspace(0.0, 0.2, 81), duration=0.2)
+    other = replay_from_reactions(dove, slow, support_reactions(dove, slow), label="slow")
+    scene, summary = _scene_with(rep, ReplayStyle(max_frames=25), ghosts=[other])
+    t = summary["times_s"]
+    assert t[0] == 0.0 and t[-1] == pytest.approx(0.2)
+    frames, ghost = summary["frames"], summary["ghost_frames"][0]
+    np.testing.assert_allclose(rep.t[frames], np.minimum(t, rep.t[-1]), atol=0.1 / 60 / 2 + 1e-12)
+    np.testing.assert_allclose(other.t[ghost], t, atol=0.2 / 80 / 2 + 1e-12)
+    ghost_shapes = [p for p in scene.objects if p.startswith(f"{P}/ghost0/bird/")]
+    assert len(ghost_shapes) == 33
+    colours = {scene.objects[p]["materials"][0]["color"] for p in ghost_shapes}
+    from avianid.viz.palette import GHOST_COLOURS
+
+    assert colours == {sc.hex_colour(GHOST_COLOURS[0][1])}
+
+
+def _scene_with(replay, style, ghosts):
+    import meshcat
+
+    page = sc.static_html(replay, style, ghosts=ghosts)
+    summary = sc.draw_replay(meshcat.Visualizer(window=sc.RecordingWindow()), replay, style,
+                             ghosts=ghosts)
+    return Scene(page), summary

@@ -33,6 +33,8 @@ from ..model.bird import BirdModel
 # to the leg length]: catches a contact pose or joint mapping that differs from the one
 # the reactions were computed with.
 _COM_MATCH_REL = 1e-6
+SUPPORTS = ("ground", "perch")
+"""What a replayed bird stands on."""
 
 
 def _array(value, field: str, shape: tuple, *, allow_nan: bool) -> np.ndarray:
@@ -68,6 +70,10 @@ class ReplayData:
         entries are not drawn.
     ground_y_m: height of the ground line (the perch top) [m].
     label: a title for viewers (the HTML page title).
+    support: what the bird stands on, ``"ground"`` (a ground plane is drawn) or
+        ``"perch"`` (a perch cylinder whose top is the ground line under the contact).
+    perch_diameter_m: the perch's diameter [m]; None: the viewer's stated default.
+    toe_off_time_s: T of the time readout's t/T [s]; None: the last time ``t[-1]``.
     """
 
     bird: BirdModel
@@ -82,6 +88,9 @@ class ReplayData:
     contact_forces_world: np.ndarray | None = None
     ground_y_m: float = 0.0
     label: str = "avianid replay"
+    support: str = "ground"
+    perch_diameter_m: float | None = None
+    toe_off_time_s: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.bird, BirdModel):
@@ -117,6 +126,18 @@ class ReplayData:
         set_(self, "contact_forces_world",
              _array(forces, "contact_forces_world", shape, allow_nan=True))
         set_(self, "ground_y_m", finite(self.ground_y_m, "ground_y_m"))
+        if self.support not in SUPPORTS:
+            raise InputError(f"expected one of {', '.join(SUPPORTS)}", field="support",
+                             value=self.support)
+        for name in ("perch_diameter_m", "toe_off_time_s"):
+            value = getattr(self, name)
+            if value is not None and not (np.isfinite(value) and value > 0):
+                raise InputError("must be positive (or None)", field=name, value=value)
+
+    @property
+    def duration_s(self) -> float:
+        """T of t/T: ``toe_off_time_s``, else the last time (at least 1e-12 s)."""
+        return float(self.toe_off_time_s or max(self.t[-1], 1e-12))
 
     @property
     def n_frames(self) -> int:
@@ -137,7 +158,8 @@ def _model_com(bird: BirdModel, q: np.ndarray) -> np.ndarray:
 def replay_from_reactions(bird: BirdModel, trajectory, reactions, windows=None, *,
                           root_pitch_rad: float = 0.0, grip: bool = True,
                           label: str = "avianid replay",
-                          source: str = "trajectory") -> ReplayData:
+                          source: str = "trajectory", perch_diameter_m: float | None = None,
+                          toe_off_time_s: float | None = None) -> ReplayData:
     """A replay of support reactions (a perch result, :func:`avianid.dynamics.inverse.support_reactions`).
 
     ``bird``: the model to draw -- the perch kind (foot welded at the world origin) or the
@@ -157,6 +179,8 @@ def replay_from_reactions(bird: BirdModel, trajectory, reactions, windows=None, 
 
     Either way the CoP and the torque-shifted window are undefined (NaN) where the normal
     force is below 1e-3 of body weight.  The support force is drawn at the contact.
+    ``grip=True`` replays stand on a perch (``perch_diameter_m``), ``grip=False`` on the
+    ground; ``toe_off_time_s`` is the T of the viewer's t/T.
     """
     t = np.asarray(trajectory.t, dtype=float)
     n = t.size
@@ -217,7 +241,9 @@ def replay_from_reactions(bird: BirdModel, trajectory, reactions, windows=None, 
     return ReplayData(bird=bird, t=t, q=q, com_world=com, acceleration_world=acc_net,
                       cop_world=cop, window_zero_torque_rad=zero, window_torque_rad=shifted,
                       contact_points_world=np.broadcast_to(contact, (n, 1, 2)),
-                      contact_forces_world=force[:, None, :], ground_y_m=y_ground, label=label)
+                      contact_forces_world=force[:, None, :], ground_y_m=y_ground, label=label,
+                      support="perch" if grip else "ground", perch_diameter_m=perch_diameter_m,
+                      toe_off_time_s=toe_off_time_s)
 
 
 def replay_from_simulation(bird: BirdModel, result, windows=None, *,
@@ -277,8 +303,11 @@ def replay_columns(replay: ReplayData) -> dict[str, np.ndarray]:
 
 def replay_from_columns(bird: BirdModel, columns: dict[str, np.ndarray], *,
                         ground_y_m: float = 0.0, label: str = "avianid replay",
-                        source: str = "columns") -> ReplayData:
-    """Rebuild a replay from :func:`replay_columns` output (e.g. a result CSV)."""
+                        source: str = "columns", support: str = "ground",
+                        perch_diameter_m: float | None = None,
+                        toe_off_time_s: float | None = None) -> ReplayData:
+    """Rebuild a replay from :func:`replay_columns` output (e.g. a result CSV); the
+    columns do not say what the bird stood on: pass ``support`` (and the perch diameter)."""
     def col(name):
         if name not in columns:
             raise InputError(f"missing column; is this an avianid result? It has "
@@ -296,7 +325,9 @@ def replay_from_columns(bird: BirdModel, columns: dict[str, np.ndarray], *,
     frc = np.stack([np.column_stack([col(f"contact{k}_fx"), col(f"contact{k}_fy")])
                     for k in range(nc)], axis=1) if nc else None
     return ReplayData(bird=bird, t=col("replay_t"), q=q, contact_points_world=pts,
-                      contact_forces_world=frc, ground_y_m=ground_y_m, label=label, **kw)
+                      contact_forces_world=frc, ground_y_m=ground_y_m, label=label,
+                      support=support, perch_diameter_m=perch_diameter_m,
+                      toe_off_time_s=toe_off_time_s, **kw)
 
 
 def _coordinate_names(bird: BirdModel) -> tuple[str, ...]:

@@ -83,7 +83,7 @@ class RecordingWindow:
         if self.view_half_size_m is not None:
             fit = _FIT_SCRIPT % self.view_half_size_m
         return _HTML_TEMPLATE.format(title=html.escape(self.title), main_js=main_js,
-                                     commands=blobs, fit=fit)
+                                     commands=blobs, fit=fit + _SEEK_SCRIPT)
 
 
 _HTML_TEMPLATE = """<!DOCTYPE html>
@@ -139,5 +139,17 @@ _FIT_SCRIPT = """<script>
   window.addEventListener("load", fit);
   requestAnimationFrame(fit);
   fit();
+})();
+</script>"""
+
+# ``page.html#frame=0.4``: stop the animation at 0.4 of its length (screenshots, tests).
+_SEEK_SCRIPT = """<script>
+(function () {
+  var m = /frame=([0-9.]+)/.exec(window.location.hash);
+  if (!m || !viewer.animator) return;
+  var a = viewer.animator, frac = Math.min(Math.max(parseFloat(m[1]), 0), 1);
+  a.pause();
+  a.seek(frac * a.duration * 0.999999);
+  viewer.set_dirty();
 })();
 </script>"""
