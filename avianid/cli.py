@@ -261,7 +261,7 @@ def _cmd_reproduce(args) -> int:
     n_no = sum(r.agrees is False for r in rep.rows)
     print(f"avianid reproduce: {n_ok} of {len(rep.rows)} paper statements agree, {n_no} do not "
           f"(kinematics are reconstructions); {time.perf_counter() - t0:.1f} s")
-    print(f"  wrote {args.out}/REPORT.md, figures/, csv/, replays/")
+    print(f"  wrote {args.out}/REPORT.md, REPORT.html, figures/, csv/, replays/")
     return 0
 
 

@@ -619,7 +619,7 @@ def test_live_server_listens_on_loopback_only_and_stops(perch_case):
 
 
 def test_arrows_follow_the_stated_rule_and_carry_the_clamp_mark(dove, perch_case):
-    """One body weight (and g) = L_max/4 long, clamped at 0.75 L_max with a cross bar."""
+    """One body weight (and g) = L_max/5 long, clamped at 0.6 L_max with a cross bar."""
     _, reactions, rep = perch_case
     scene, summary = _scene(rep, ReplayStyle(max_frames=30))
     L = dove.morphology.leg_length_max_m
@@ -629,12 +629,12 @@ def test_arrows_follow_the_stated_rule_and_carry_the_clamp_mark(dove, perch_case
     n_clamped = 0
     for k, i in enumerate(summary["frames"]):
         force = reactions.force_world[i]
-        want = np.linalg.norm(force) / weight * L / 4
-        clamped = want > 0.75 * L
+        want = np.linalg.norm(force) / weight * L / 5
+        clamped = want > 0.6 * L
         n_clamped += clamped
         tip = scene.world(f"{P}/reaction/head", k) @ head_tip
         start = scene.world(f"{P}/reaction", k)[:2, 3]
-        assert np.linalg.norm(tip[:2] - start) == pytest.approx(min(want, 0.75 * L), rel=1e-8)
+        assert np.linalg.norm(tip[:2] - start) == pytest.approx(min(want, 0.6 * L), rel=1e-8)
         assert scene.visible(f"{P}/reaction/clamp", k) == bool(clamped)
     assert 0 < n_clamped < len(summary["frames"])
     style = ReplayStyle(max_frames=30, arrow_clamp_m=0.1 * L)  # force clamping everywhere

@@ -9,6 +9,7 @@ from pathlib import Path
 from ..jobs.files import staged_output, write_csv, write_json
 from ..jobs.replay import replay_from_reactions, replay_from_simulation
 from ..jobs.tables import ground_columns, perch_columns
+from .report_html import write_report_html
 from .reproduce import Reproduction, report_markdown, run_reproduction
 
 
@@ -70,6 +71,7 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
                         {"experiment": rep.results["compliance"],
                          "pd_convergence": rep.results["pd_convergence"]})])
         (stage / "REPORT.md").write_text(report_markdown(rep, files=files), encoding="utf-8")
+        write_report_html(stage, rep.rows, files, rep.timings_s)  # the same, one offline page
     return rep
 
 

@@ -50,7 +50,7 @@ def bird_shapes(replay, frames: np.ndarray, root: str, ghost_rgb=None, ghost_opa
         return phong((*COLOURS[name], 1.0 if opaque else BODY_OPACITY))
 
     shapes, joints = [], set()
-    foot_radius = None
+    foot_radius = body_path = None
     for go in bird.visual_model().geometryObjects:
         j = int(go.parentJoint)
         joints.add(j)
@@ -60,6 +60,7 @@ def bird_shapes(replay, frames: np.ndarray, root: str, ghost_rgb=None, ghost_opa
             a, b = morph.body_semi_axes_m
             centre = pin.SE3(np.eye(3), np.array([*morph.cog_from_hip_m, 0.0]))
             placement = (model.frames[body_frame].placement * centre).homogeneous
+            body_path = path
             shapes.append((path, mg.Mesh(mg.Ellipsoid([a, b, b]), material("body", False)),
                            placement, a, j))
         elif hasattr(geom, "halfLength") and hasattr(geom, "radius"):
@@ -103,11 +104,20 @@ def bird_shapes(replay, frames: np.ndarray, root: str, ghost_rgb=None, ghost_opa
         if j != 0:
             nodes.append(Node(path=f"{root}/bird/{model.names[j]}", position=pose[:, :3, 3],
                               quaternion=quat))
+    ellipse = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
     for path, _obj, placement, extent, j in shapes:
+        if _is_wing(path.rsplit("/", 1)[-1]):
+            continue
+        if path == body_path:  # the spheroid's outline, not its bounding square
+            a, b = morph.body_semi_axes_m
+            local = np.stack([a * np.cos(ellipse), b * np.sin(ellipse),
+                              np.zeros_like(ellipse), np.ones_like(ellipse)])
+            world = poses[j] @ (placement @ local)  # (F, 4, 24)
+            points.append(world[:, :2, :].transpose(0, 2, 1).reshape(-1, 2))
+            continue
         centre = poses[j] @ placement[:, 3]  # (F, 4) shape centre in the world
-        if not _is_wing(path.rsplit("/", 1)[-1]):
-            for s in (-extent, extent):
-                points.append(centre[:, :2] + s)
+        for s in (-extent, extent):
+            points.append(centre[:, :2] + s)
         span_z = max(span_z, float(np.max(np.abs(centre[:, 2]))) + extent)
     return shapes, nodes, np.vstack(points), span_z
 

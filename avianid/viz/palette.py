@@ -9,9 +9,9 @@ near its tip (the clamp mark).
 
 from __future__ import annotations
 
-ARROW_LENGTH_PER_WEIGHT = 0.25
+ARROW_LENGTH_PER_WEIGHT = 0.2
 """Arrow length of one body weight (or of g) [L_max]."""
-ARROW_CLAMP = 0.75
+ARROW_CLAMP = 0.6
 """Longest arrow [L_max] (three body weights); longer ones carry the clamp mark."""
 DEFAULT_PERCH_DIAMETER_M = 0.012
 """Perch diameter drawn when the trial does not give ``perch_diameter_m`` [m] (a 12 mm
@@ -35,7 +35,7 @@ COLOURS = {
     "perch": (0.42, 0.33, 0.25),
     "legend_background": (0.99, 0.97, 0.88),
 }
-BODY_OPACITY = 0.4
+BODY_OPACITY = 0.3
 """The body spheroid's opacity: the legs and wing bones show through it."""
 
 # Ghost birds of a comparison (the second, third, ... result), in this order.
@@ -48,9 +48,9 @@ GHOST_COLOURS = (
 GHOST_OPACITY = 0.45
 
 LEGEND = (
-    ("reaction", "support reaction at the CoP (1 body weight = L_max/4)"),
-    ("acceleration", "net acceleration R/m at the CoM (g = L_max/4)"),
-    ("clamp", "arrow clamped at 0.75 L_max (cross bar)"),
+    ("reaction", "support reaction at the CoP (1 body weight = L_max/5)"),
+    ("acceleration", "net acceleration R/m at the CoM (g = L_max/5)"),
+    ("clamp", "arrow clamped at 0.6 L_max (cross bar)"),
     ("com_path", "CoM trail"),
     ("cop", "centre of pressure (CoP)"),
     ("window_zero_torque", "stability window, zero torque"),

@@ -7,7 +7,7 @@ stands on (a ground plane, or a perch cylinder of the trial's diameter), and per
 CoP (green triangle), the support reaction drawn at the CoP (red arrow) and the net
 acceleration R_P/m at the CoG (black arrow), the torque-shifted (yellow) and zero-torque
 (green) stability windows and the CoM trail (magenta).  Both arrows follow one rule
-(:mod:`avianid.viz.palette`: one body weight, or g, is L_max/4 long; clamped at 0.75 L_max
+(:mod:`avianid.viz.palette`: one body weight, or g, is L_max/5 long; clamped at 0.6 L_max
 with a cross bar).  A legend and a time readout (t, t/T) are drawn into the scene, so the
 live viewer and the static page show them alike.  ``ghosts``: other results drawn in the
 same scene as single-colour translucent birds with their CoM trails, labelled, on one
@@ -90,9 +90,9 @@ class ReplayStyle:
     forever (else play once).  speed: playback speed as a fraction of real time (0.1: ten
     times slower than the bird); None: ``fps`` frames per second.
     acceleration_scale_s2: arrow length per unit net acceleration [m per m/s^2]; None:
-    g is drawn L_max/4 long.  force_scale_m_per_n: support-reaction arrow length per
-    newton [m/N]; None: acceleration_scale_s2 / mass (one body weight is L_max/4 long).
-    arrow_clamp_m: longest arrow [m]; None: 0.75 L_max.  size_m: reference size of
+    g is drawn L_max/5 long.  force_scale_m_per_n: support-reaction arrow length per
+    newton [m/N]; None: acceleration_scale_s2 / mass (one body weight is L_max/5 long).
+    arrow_clamp_m: longest arrow [m]; None: 0.6 L_max.  size_m: reference size of
     markers and strips [m]; None: the leg length L_max (or the largest CoM height).
     view_half_height_m: half height of the orthographic view [m]; None: fit the motion.
     """
@@ -136,7 +136,7 @@ def _layout(points: np.ndarray, span_z: float, style: ReplayStyle, top_band: flo
     its height] above them for the legend, widened to ``aspect``."""
     pts = points[np.all(np.isfinite(points), axis=1)]
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo) * 1.06 + 1e-6
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo) * 1.04 + 1e-6
     lo, hi = mid - half, mid + half + np.array([0.0, top_band * 2 * half[1]])
     center = 0.5 * (lo + hi)
     half = 0.5 * (hi - lo)
@@ -331,17 +331,27 @@ def draw_replay(vis, replay: ReplayData, style: ReplayStyle | None = None, *,
         frame_points.append(np.array([[ground_x - perch_r, replay.ground_y_m - 2 * perch_r],
                                       [ground_x + perch_r, replay.ground_y_m]]))
     else:
-        frame_points.append(np.array([[com[0, 0], replay.ground_y_m - 0.05 * size]]))
+        frame_points.append(np.array([[com[0, 0], replay.ground_y_m - 0.03 * size]]))
 
     # The legend (above the motion, left) and the time readout (above, right).
     legend, legend_px = legend_png([*_default_legend(), *legend_rows])
     pts = np.vstack([p.reshape(-1, 2) for p in frame_points])
     fin = pts[np.all(np.isfinite(pts), axis=1)]
-    content_w = float(np.ptp(fin[:, 0])) * 1.06
-    content_h = float(np.ptp(fin[:, 1])) * 1.06
+    content_w = float(np.ptp(fin[:, 0])) * 1.04
+    content_h = float(np.ptp(fin[:, 1])) * 1.04
     legend_w = 0.36 * max(content_w, 4 / 3 * content_h)
     legend_h = legend_w * legend_px[1] / legend_px[0]
-    layout = _layout(pts, span_z, style, top_band=(legend_h * 1.08) / max(content_h, 1e-9))
+    # The text goes into the top corners of the view when nothing is drawn there, else
+    # into a band above the motion.
+    layout = _layout(pts, span_z, style)
+    x0, x1 = layout.center[0] - layout.half_width, layout.center[0] + layout.half_width
+    top = layout.center[1] + layout.half_height
+    lw = min(legend_w, 0.55 * 2 * layout.half_width) * 1.05
+    rw, rh = 0.36 * 2 * layout.half_width * 1.05, 0.16 * layout.half_height
+    in_legend = (fin[:, 0] < x0 + lw) & (fin[:, 1] > top - lw * legend_px[1] / legend_px[0] * 1.1)
+    in_readout = (fin[:, 0] > x1 - rw) & (fin[:, 1] > top - rh)
+    if np.any(in_legend | in_readout):
+        layout = _layout(pts, span_z, style, top_band=(legend_h * 1.08) / max(content_h, 1e-9))
     hw, hh = layout.half_width, layout.half_height
     cx, cy = layout.center
     legend_w = min(legend_w, 0.55 * 2 * hw)
