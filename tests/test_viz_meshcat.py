@@ -507,8 +507,11 @@ def test_static_html_shows_the_bird_in_headless_chromium(perch_case, tmp_path):
     assert _body_pixels(rgb) > 2000, _body_pixels(rgb)
     below_menu = rgb[40:]  # meshcat's black "Open Controls" bar is at the top right
     assert np.sum(below_menu.max(axis=-1) < 0.15) > 100  # the black acceleration arrow
-    ground = np.all(np.abs(rgb - [0.62, 0.58, 0.52]) < 0.08, axis=-1)
-    assert ground.sum() > 5000
+    # a grip replay stands on the perch cylinder (lit, so shades of the perch colour)
+    from avianid.viz.palette import COLOURS
+
+    perch = np.all(np.abs(rgb - COLOURS["perch"]) < 0.12, axis=-1)
+    assert perch.sum() > 300, perch.sum()
     assert _body_pixels(np.ones((600, 800, 3))) == 0  # the detector itself sees no bird
 
 
