@@ -710,3 +710,28 @@ def _scene_with(replay, style, ghosts):
     summary = sc.draw_replay(meshcat.Visualizer(window=sc.RecordingWindow()), replay, style,
                              ghosts=ghosts)
     return Scene(page), summary
+
+
+def test_cli_replay_compares_result_dirs_in_slow_motion(tmp_path):
+    from .conftest import run_cli
+
+    a, b = tmp_path / "with_wings", tmp_path / "no_wings"
+    assert run_cli("perch", "--out", str(a)).returncode == 0
+    assert run_cli("perch", "--no-wings", "--out", str(b)).returncode == 0
+    html = tmp_path / "cmp.html"
+    r = run_cli("replay", str(a), str(b), "--html", str(html), "--speed", "0.1",
+                "--max-frames", "30")
+    assert r.returncode == 0, r.stderr
+    scene = Scene(html.read_text(encoding="utf-8"))
+    assert f"{P}/perch" in scene.objects  # a perch run stands on the perch
+    assert any(p.startswith(f"{P}/ghost0/bird/") for p in scene.objects)
+    assert not any(p.startswith(f"{P}/ghost1/") for p in scene.objects)
+    # slow motion: the 29 frame intervals over the runs' span play in span / 0.1 seconds
+    from avianid.jobs.result_dir import load_result
+
+    t = np.concatenate([load_result(d).replay.t for d in (a, b)])
+    fps = {c["fps"] for c in scene.clips.values()}
+    assert len(fps) == 1
+    assert fps.pop() == pytest.approx(0.1 * 29 / (t.max() - t.min()), rel=1e-9)
+    bad = run_cli("replay", str(a), "--html", str(html), "--speed", "-1")
+    assert bad.returncode == 2 and "speed" in bad.stderr and len(bad.stderr.splitlines()) == 1
