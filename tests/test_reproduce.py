@@ -8,7 +8,7 @@ import re
 from .conftest import ROOT
 
 EXPECTED_FILES = [
-    "REPORT.md", "report.json",
+    "REPORT.md", "REPORT.html", "report.json",
     "figures/stability_map.png", "figures/toe_off_1d.png", "figures/planar_tipping.png",
     "figures/perch_reactions.png", "figures/perch_frames.png", "figures/ground_jump.png",
     "figures/frames_soft.png", "figures/frames_firm.png", "figures/frames_hard.png",
