@@ -245,15 +245,11 @@ def test_sigkill_at_every_stage_of_the_write_leaves_old_or_new_and_no_debris(old
         angles = [20.0 + i]
         p = Paused(map_cmd(out, angles), point)
         try:
-            only_own(p, {"staging", "backup"} if point.startswith("swap") else {"staging"})
-            if i == 3:  # the run killed at "swap" left the target missing: restored by now
-                assert snapshot(out) == current
+            only_own(p, {"staging"})
+            assert snapshot(out) == current  # the previous run's kill left the old or new one
         finally:
             p.kill()
-        if point == "swap":
-            assert not out.exists()
-            assert snapshot(tmp_path / f".map.backup-{p.proc.pid}") == current
-        elif point == "swapped":
+        if point == "swapped":  # exchanged: the new one is in place, the old one at staging
             assert is_complete_map(out, angles)
             current = snapshot(out)
         else:
@@ -276,11 +272,8 @@ def test_sigkill_at_an_arbitrary_moment_leaves_old_or_new(old_map, tmp_path, fra
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait()
-    if out.exists():
-        assert snapshot(out) == old or is_complete_map(out, [33.0])
-    else:  # between the two renames
-        backups = [p for p in tmp_path.iterdir() if p.name.startswith(".map.backup-")]
-        assert len(backups) == 1 and snapshot(backups[0]) == old
+    assert out.exists()  # the exchange is one step: never missing
+    assert snapshot(out) == old or is_complete_map(out, [33.0])
     r = run(map_cmd(out, [34.0]))
     assert r.returncode == 0, r.stderr
     assert is_complete_map(out, [34.0]) and debris(tmp_path, "map") == []
@@ -311,3 +304,18 @@ def test_cli_refuses_a_foreign_out_before_working_and_force_replaces_it(tmp_path
     r = run(map_cmd(out, [30.0], "--force"))
     assert r.returncode == 0, r.stderr
     assert is_complete_map(out, [30.0]) and debris(tmp_path, "notes") == []
+
+
+def test_without_an_atomic_exchange_two_renames_replace_the_directory(tmp_path, monkeypatch):
+    """Where the file system cannot exchange two directories, the old one is set aside under
+    the backup name, the new one renamed in, and the backup deleted."""
+    from avianid.jobs import files
+
+    out = tmp_path / "r"
+    with staged_output(out, job="test") as stage:
+        (stage / "a.csv").write_text("old\n")
+    monkeypatch.setattr(files, "_exchange", lambda a, b: False)
+    with staged_output(out, job="test") as stage:
+        (stage / "a.csv").write_text("new\n")
+    assert (out / "a.csv").read_text() == "new\n" and read_marker(out) is not None
+    assert debris(tmp_path, "r") == []

@@ -10,20 +10,23 @@ An output directory (``--out``) is replaced whole and atomically:
   missing, or deleted when the target is the complete new result;
 * the result is built in ``.NAME.staging-PID-XXXX`` in the same parent folder, the
   completion marker ``.avianid-complete`` (the job, the format version, the file list) is
-  written last, then ``NAME`` is renamed to ``.NAME.backup-PID``, the staging folder is
-  renamed to ``NAME`` and the backup deleted.  Nothing is merged: the old directory's files
-  do not survive beside the new ones;
+  written last, then the staging folder and ``NAME`` are exchanged in one atomic step
+  (Linux ``renameat2(RENAME_EXCHANGE)``) and the old directory, now at the staging path, is
+  deleted.  Nothing is merged: the old directory's files do not survive beside the new ones;
 * an existing directory that is neither empty nor a complete avianid result (no marker) is
   refused unless ``force``.
 
-Killed at any moment, the target is the old directory or the complete new one, or (killed
-between the two renames) missing with the old one intact under the backup name; the next
-run into it restores or deletes the backup and removes the staging folders.
+Killed at any moment, the target is the old directory or the complete new one; the next run
+into it removes the staging folders (a dead run's old directory among them).  Where the
+file system cannot exchange two directories, two renames do it (``NAME`` to
+``.NAME.backup-PID``, then the staging folder to ``NAME``): killed between them the target is
+missing with the old one intact under the backup name, which the next run renames back.
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import errno
 import json
 import math
@@ -210,14 +213,48 @@ def _recover(out: Path) -> None:
                 shutil.rmtree(item, ignore_errors=True)  # killed after the swap
 
 
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two directories in one atomic step (Linux renameat2 RENAME_EXCHANGE); False
+    where the platform or file system cannot, and nothing was changed."""
+    global _RENAMEAT2
+    if _RENAMEAT2 is None:
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            fn = libc.renameat2
+            fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+            fn.restype = ctypes.c_int
+            _RENAMEAT2 = fn
+        except (OSError, AttributeError):
+            _RENAMEAT2 = False
+    if _RENAMEAT2 is False:
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    if _RENAMEAT2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.EINVAL, errno.ENOSYS, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+_RENAMEAT2 = None  # the C function once looked up; False where it does not exist
+
+
 def _swap_in(stage: Path, out: Path) -> None:
     if not out.exists():
         os.rename(stage, out)
         return
+    _test_pause("swap")
+    if _exchange(stage, out):
+        # one step: ``out`` is the new directory at every instant after it, the old one
+        # now sits at the staging path (removed next, or as a dead run's staging)
+        _test_pause("swapped")
+        shutil.rmtree(stage, ignore_errors=True)
+        return
+    # no atomic exchange here: two renames, the old directory kept under a backup name
     backup = out.parent / f".{out.name}.backup-{os.getpid()}"
     os.rename(out, backup)
     try:
-        _test_pause("swap")
         os.rename(stage, out)
     except BaseException:
         os.rename(backup, out)
