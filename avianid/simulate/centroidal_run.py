@@ -16,9 +16,10 @@ import numpy as np
 from ..conventions import ROOT_COORDINATES, G
 from ..dynamics.contact import ContactLaw
 from .centroidal import _Engine, _make_dynamics, _Prescribed
-from .monitor import RunMonitor
+from .monitor import start_run
 from .result import assemble_result, ground_wrench
-from .switching import loaded_mask, locate_linear, locate_surface_linear, penetrating_mask
+from .switching import watch_fixed_step
+from .tables import lerp_geometry
 
 
 class _CentroidalRun:
@@ -27,12 +28,7 @@ class _CentroidalRun:
     ADAPTIVE_METHOD = "dp5"
 
     def __init__(self, engine: _Engine, law: ContactLaw, settings, toe_length: float):
-        self.engine = engine
-        self.law = law
-        self.settings = settings
-        self.toe_length = toe_length
-        self.mon = RunMonitor(engine.contact_names, engine.mass, law, settings, toe_length)
-        self.log = self.mon.log
+        start_run(self, engine, law, settings, toe_length)
         self.nc = len(engine.contact_ids)
         self.dynamics = _make_dynamics(engine.mass, law.forces)
         self.table = None  # the Hermite table, when an adaptive integrator built one
@@ -57,10 +53,7 @@ class _CentroidalRun:
         geo_b = geo_const if GEO is None else GEO[j]
         s = [a + u * (b - a) for a, b in zip(sa, sb, strict=True)]
         if geo_a is not geo_b:
-            geo = [
-                [ga + u * (gb - ga) for ga, gb in zip(ca, cb, strict=True)]
-                for ca, cb in zip(geo_a, geo_b, strict=True)
-            ]
+            geo = lerp_geometry(geo_a, geo_b, u)
         else:
             geo = geo_a
         aux = []
@@ -195,23 +188,8 @@ def rk4_unrolled(run: _CentroidalRun, t0: float, t1: float, s0: tuple) -> None:
         k1 = f(x, y, th, vx, vy, w, pa, ga, aux)
         check(t, aux)
         track(aux)
-        mask = loaded_mask(aux)
-        if prev_mask is None:
-            prev_mask = mask
-        elif mask != prev_mask:
-            locate_linear(run, t - h, prev_s, (x, y, th, vx, vy, w), h, prev_mask, mask, j)
-            prev_mask = mask
-        # the flight start: toes leaving the surface while none is loaded (a toe that
-        # enters the surface loads at once, so nothing is watched while one is loaded)
-        if mask:
-            pen_prev = None
-        elif pen_prev != 0:
-            pen = penetrating_mask(aux)
-            if pen_prev is None:
-                pen_prev = pen if aux_prev is None else penetrating_mask(aux_prev)
-            if pen != pen_prev:
-                locate_surface_linear(run, t - h, prev_s, (x, y, th, vx, vy, w), h, pen_prev, pen, j)
-                pen_prev = pen
+        prev_mask, pen_prev = watch_fixed_step(run, t, h, prev_s, (x, y, th, vx, vy, w), aux, aux_prev,
+                                               prev_mask, pen_prev, j)
         aux_prev = aux
         if n % dec == 0 or n == n_steps:
             mon.out_t.append(t)

@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import SimulationError
 from .monitor import output_grid
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
-from .tables import _Table
+from .tables import _Table, lerp_geometry
 
 
 def dp5(run, t0: float, t1: float, s0: tuple) -> None:
@@ -255,10 +255,7 @@ def _locate_dense(run, s, Q, h, mode, p, geo_a, geo_b, eps):
         u = tau / h
         st = _dense_state(s, Q, h, u)
         if moving:
-            geo = [
-                [ga + u * (gb - ga) for ga, gb in zip(ca, cb, strict=True)]
-                for ca, cb in zip(geo_a, geo_b, strict=True)
-            ]
+            geo = lerp_geometry(geo_a, geo_b, u)
         else:
             geo = geo_a
         aux = []

@@ -26,7 +26,10 @@ import numpy as np
 from ..errors import UnknownNameError
 from .dormand_prince import dp5
 from .radau import radau
-from .switching import SwitchingRun, loaded_mask, locate_linear, locate_surface_linear, penetrating_mask
+from .switching import (
+    SwitchingRun,
+    watch_fixed_step,
+)
 
 ADAPTIVE = "adaptive"
 INTEGRATOR_CHOICES: tuple[str, ...] = ("rk4", ADAPTIVE)
@@ -82,23 +85,7 @@ def rk4(run: FixedStepRun, t0: float, t1: float, s0: np.ndarray) -> None:
         k1 = f(s, nodes[j], aux)
         mon.check_contacts(t, aux)
         mon.track_peak(aux)
-        mask = loaded_mask(aux)
-        if prev_mask is None:
-            prev_mask = mask
-        elif mask != prev_mask:
-            locate_linear(run, t - h, prev_s, s, h, prev_mask, mask, j)
-            prev_mask = mask
-        # the flight start: toes leaving the surface while none is loaded (a toe that
-        # enters the surface loads at once, so nothing is watched while one is loaded)
-        if mask:
-            pen_prev = None
-        elif pen_prev != 0:
-            pen = penetrating_mask(aux)
-            if pen_prev is None:
-                pen_prev = pen if aux_prev is None else penetrating_mask(aux_prev)
-            if pen != pen_prev:
-                locate_surface_linear(run, t - h, prev_s, s, h, pen_prev, pen, j)
-                pen_prev = pen
+        prev_mask, pen_prev = watch_fixed_step(run, t, h, prev_s, s, aux, aux_prev, prev_mask, pen_prev, j)
         aux_prev = aux
         if n % dec == 0 or n == n_steps:
             mon.out_t.append(t)

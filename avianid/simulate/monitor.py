@@ -96,3 +96,14 @@ def output_grid(t0: float, t1: float, step: float) -> np.ndarray:
     else:
         grid[-1] = min(grid[-1], t1)
     return grid
+
+
+def start_run(run, engine, law, settings, toe_length: float) -> None:
+    """Set what every run (centroidal or multibody) holds: its engine, contact law, settings,
+    toe length [m] and a fresh :class:`RunMonitor` (``run.mon``, its log ``run.log``)."""
+    run.engine = engine
+    run.law = law
+    run.settings = settings
+    run.toe_length = toe_length
+    run.mon = RunMonitor(engine.contact_names, engine.mass, law, settings, toe_length)
+    run.log = run.mon.log

@@ -12,7 +12,7 @@ import pinocchio as pin
 from ..conventions import ROOT_COORDINATES, G
 from ..dynamics.actuation import tracking_error_summary
 from ..dynamics.contact import ContactLaw
-from .monitor import RunMonitor
+from .monitor import start_run
 from .multibody import _Dynamic
 from .result import assemble_result, ground_wrench
 
@@ -23,12 +23,7 @@ class _MultibodyRun:
     ADAPTIVE_METHOD = "radau"
 
     def __init__(self, dyn: _Dynamic, law: ContactLaw, settings, toe_length: float):
-        self.engine = dyn
-        self.law = law
-        self.settings = settings
-        self.toe_length = toe_length
-        self.mon = RunMonitor(dyn.contact_names, dyn.mass, law, settings, toe_length)
-        self.log = self.mon.log
+        start_run(self, dyn, law, settings, toe_length)
         self.nc = len(dyn.contacts)
         self.fast_paths = {}
         self.forces = law.forces

@@ -117,6 +117,21 @@ def record_surface(run: SwitchingRun, t_s: float, s, aux: Sequence) -> None:
     run.log.surface.append((float(t_s), below, run.frozen_state(s)))
 
 
+def _record_changes(run: SwitchingRun, aux_at, ta: float, h: float, mask_a: int, mask_b: int,
+                    mask_of, record) -> None:
+    """Record every change of ``mask_of(aux)`` within one step, with ``record(run, t, s, aux)``:
+    bisection to 1e-6 of the step, once per change (at most one per contact, plus one)."""
+    lo, cur = 0.0, mask_a
+    for _ in range(run.nc + 1):
+        _, hi = bisect_switch(lambda u, cur=cur: mask_of(aux_at(u)[1]) != cur, lo, 1.0, 1e-6)
+        s, aux = aux_at(hi)
+        record(run, ta + hi * h, s, aux)
+        cur = mask_of(aux)
+        lo = hi
+        if cur == mask_b or hi >= 1.0:
+            break
+
+
 def record_transitions(run: SwitchingRun, aux_at, ta: float, h: float, mask_a: int, mask_b: int) -> None:
     """Record every change of the loaded set within one step.
 
@@ -125,32 +140,43 @@ def record_transitions(run: SwitchingRun, aux_at, ta: float, h: float, mask_a: i
     ta: step start [s]
     h: step length [s]
     mask_a, mask_b: loaded masks at the step's start and end
-
-    Bisection to 1e-6 of the step, once per change (at most one per contact, plus one).
     """
-    lo, cur = 0.0, mask_a
-    for _ in range(run.nc + 1):
-        _, hi = bisect_switch(lambda u, cur=cur: loaded_mask(aux_at(u)[1]) != cur, lo, 1.0, 1e-6)
-        s, aux = aux_at(hi)
-        record_transition(run, ta + hi * h, s, aux)
-        cur = loaded_mask(aux)
-        lo = hi
-        if cur == mask_b or hi >= 1.0:
-            break
+    _record_changes(run, aux_at, ta, h, mask_a, mask_b, loaded_mask, record_transition)
 
 
 def record_surface_changes(run: SwitchingRun, aux_at, ta: float, h: float, pen_a: int, pen_b: int) -> None:
     """Record every change of the set of contacts below the surface within one step
-    (bisection to 1e-6 of the step, as :func:`record_transitions`)."""
-    lo, cur = 0.0, pen_a
-    for _ in range(run.nc + 1):
-        _, hi = bisect_switch(lambda u, cur=cur: penetrating_mask(aux_at(u)[1]) != cur, lo, 1.0, 1e-6)
-        s, aux = aux_at(hi)
-        record_surface(run, ta + hi * h, s, aux)
-        cur = penetrating_mask(aux)
-        lo = hi
-        if cur == pen_b or hi >= 1.0:
-            break
+    (pen_a, pen_b: :func:`penetrating_mask` at the step's ends; as :func:`record_transitions`)."""
+    _record_changes(run, aux_at, ta, h, pen_a, pen_b, penetrating_mask, record_surface)
+
+
+def watch_fixed_step(run: SwitchingRun, t: float, h: float, sa, sb, aux, aux_prev, prev_mask,
+                     pen_prev, j: int):
+    """Fixed-step runs, after each step: locate the loaded-set changes and, while no toe is
+    loaded, the changes of the set below the surface (the flight start).
+
+    t: step end [s]; h: step length [s]; sa, sb: states at its start and end; aux, aux_prev:
+    contact entries at its end and start (aux_prev None at the first node); prev_mask,
+    pen_prev: the watch's state, None at the start.  Returns the new (prev_mask, pen_prev).
+    """
+    mask = loaded_mask(aux)
+    if prev_mask is None:
+        prev_mask = mask
+    elif mask != prev_mask:
+        locate_linear(run, t - h, sa, sb, h, prev_mask, mask, j)
+        prev_mask = mask
+    # the flight start: toes leaving the surface while none is loaded (a toe that enters
+    # the surface loads at once, so nothing is watched while one is loaded)
+    if mask:
+        pen_prev = None
+    elif pen_prev != 0:
+        pen = penetrating_mask(aux)
+        if pen_prev is None:
+            pen_prev = pen if aux_prev is None else penetrating_mask(aux_prev)
+        if pen != pen_prev:
+            locate_surface_linear(run, t - h, sa, sb, h, pen_prev, pen, j)
+            pen_prev = pen
+    return prev_mask, pen_prev
 
 
 def locate_linear(run: SwitchingRun, ta: float, sa, sb, h: float, mask_a: int, mask_b: int, j: int) -> None:

@@ -151,3 +151,9 @@ class _ReferenceTable:
         V = np.einsum("mqd,md->mq", self.coefficients[k], U)
         n = self.k
         return [(r[:n], r[n : 2 * n], r[2 * n :]) for r in V]
+
+def lerp_geometry(geo_a, geo_b, u: float) -> list:
+    """Per-contact geometry rows (lx, ly, ulx, uly) interpolated linearly, fraction u of the
+    way from geo_a to geo_b."""
+    return [[ga + u * (gb - ga) for ga, gb in zip(ca, cb, strict=True)]
+            for ca, cb in zip(geo_a, geo_b, strict=True)]

@@ -457,31 +457,21 @@ STEPS = (("stability map", stability_map_rows), ("analytical jumpers", analytic_
 def run_reproduction(*, progress: bool = True) -> Reproduction:
     rep = Reproduction()
     bar = _Progress(8, enabled=progress)
-    for label, fn in STEPS:
+
+    def timed(label: str, fn, *args, bar_label: str | None = None):
         t0 = time.perf_counter()
-        fn(rep)
+        out = fn(rep, *args)
         rep.timings_s[label] = time.perf_counter() - t0
-        bar.step(label)
-    t0 = time.perf_counter()
-    bird, trial = guinea_fowl_rows(rep)
-    rep.timings_s["guinea fowl, 3 stiffnesses"] = time.perf_counter() - t0
-    bar.step("guinea fowl, 3 stiffnesses")
-    t0 = time.perf_counter()
-    numerics_rows(rep, bird, trial)
-    rep.timings_s["numerics and sensitivity"] = time.perf_counter() - t0
-    bar.step("step halving and sensitivity")
-    t0 = time.perf_counter()
-    modulation_rows(rep, bird, trial)
-    rep.timings_s["kinematic modulation"] = time.perf_counter() - t0
-    bar.step("kinematic modulation")
-    t0 = time.perf_counter()
-    compliance_rows(rep)
-    rep.timings_s["joint actuation and articulated foot"] = time.perf_counter() - t0
-    bar.step("joint actuation and articulated foot")
-    t0 = time.perf_counter()
-    causes_and_friction(rep, bird, trial)
-    rep.timings_s["friction laws and causes"] = time.perf_counter() - t0
-    bar.step("friction laws and causes")
+        bar.step(bar_label or label)
+        return out
+
+    for label, fn in STEPS:
+        timed(label, fn)
+    bird, trial = timed("guinea fowl, 3 stiffnesses", guinea_fowl_rows)
+    timed("numerics and sensitivity", numerics_rows, bird, trial, bar_label="step halving and sensitivity")
+    timed("kinematic modulation", modulation_rows, bird, trial)
+    timed("joint actuation and articulated foot", compliance_rows)
+    timed("friction laws and causes", causes_and_friction, bird, trial)
     return rep
 
 
