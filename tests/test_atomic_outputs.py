@@ -246,7 +246,8 @@ def test_sigkill_at_every_stage_of_the_write_leaves_old_or_new_and_no_debris(old
         p = Paused(map_cmd(out, angles), point)
         try:
             only_own(p, {"staging"})
-            assert snapshot(out) == current  # the previous run's kill left the old or new one
+            if point != "swapped":  # paused before its exchange: still the previous result
+                assert snapshot(out) == current
         finally:
             p.kill()
         if point == "swapped":  # exchanged: the new one is in place, the old one at staging
