@@ -274,21 +274,12 @@ def _cmd_ground(args) -> int:
 # ---- replay / bench / reproduce ---------------------------------------------------------
 def _cmd_replay(args) -> int:
     from .errors import InputError
-    from .jobs.result_dir import load_result
+    from .jobs.result_dir import load_replays
 
     if not (args.html or args.open):
         raise InputError("say what to do: --html FILE and/or --open", field="replay")
     _output(args, "--html", directory=False)
-    import dataclasses
-
-    replays = []
-    for d in args.result_dir:  # the first is drawn in full, the others as labelled ghosts
-        loaded = load_result(d)
-        info = loaded.info
-        replays.append(dataclasses.replace(
-            loaded.replay, label=f"{loaded.replay.label} ({d})", support=info["job"],
-            perch_diameter_m=info.get("perch_diameter_m"),
-            toe_off_time_s=info.get("toe_off_time_s")))
+    replays = load_replays(args.result_dir)  # the first in full, the others as labelled ghosts
     replay, ghosts = replays[0], replays[1:]
     from .viz import ReplayStyle, write_static_html
 

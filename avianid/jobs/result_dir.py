@@ -197,5 +197,22 @@ def load_result(result_dir: str | Path) -> LoadedResult:
     return LoadedResult(path=d, info=info, columns=columns, bird=bird, replay=replay)
 
 
-__all__ = ["LoadedResult", "RUN_FILE", "TIMESERIES_FILE", "job_columns", "job_figures",
+def load_replays(result_dirs) -> tuple:
+    """The replays of several result directories for one scene: each labelled with its
+    directory, drawn on its support (perch or ground) and with its toe-off time, so that
+    the first can be drawn in full and the others as ghosts on one time line."""
+    from dataclasses import replace
+
+    replays = []
+    for d in result_dirs:
+        loaded = load_result(d)
+        info = loaded.info
+        replays.append(replace(
+            loaded.replay, label=f"{loaded.replay.label} ({d})", support=info["job"],
+            perch_diameter_m=info.get("perch_diameter_m"),
+            toe_off_time_s=info.get("toe_off_time_s", info.get("experimental_toe_off_time_s"))))
+    return tuple(replays)
+
+
+__all__ = ["LoadedResult", "RUN_FILE", "load_replays", "TIMESERIES_FILE", "job_columns", "job_figures",
            "job_replay", "load_result", "write_result"]
