@@ -1,0 +1,48 @@
+"""The ``avianid`` command: parse, call the library, print.  Thin on purpose.
+
+Every subcommand prints a human summary, or one JSON object with ``--json``.  Any
+:class:`avianid.errors.AvianidError` becomes a one-line ``avianid: error: ...`` message on
+stderr and exit status 2; nothing is written half-way (outputs go to a temporary
+directory that is moved into place only when complete).
+
+One module per group of subcommands; each has ``add_parsers(sub)`` and its ``_cmd_*``
+functions.  This module only builds the parser from them and maps errors to exit codes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..errors import AvianidError
+from ._common import Parser, number, print_json  # noqa: F401  (re-exported for scripts)
+
+_COMMAND_MODULES = ("model_cmds", "kinematics_cmds", "runs", "replay_cmd", "studies_cmds")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    import importlib
+
+    p = Parser(prog="avianid", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    for name in _COMMAND_MODULES:
+        importlib.import_module(f"{__name__}.{name}").add_parsers(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except AvianidError as err:
+        print(f"avianid: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:  # the file system refused a write (full, read-only, vanished)
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"avianid: error: {where}{err.strerror or err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

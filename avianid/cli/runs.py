@@ -1,0 +1,188 @@
+"""``perch`` and ``ground``: one job each, through the job layer."""
+
+from __future__ import annotations
+
+import argparse
+
+from ._common import FORCE_HELP, NON_NEGATIVE, POSITIVE, figures, number, output, print_json
+
+
+def _model_options(args):
+    from ..jobs.inputs import ModelOptions
+
+    return ModelOptions(wings=not getattr(args, "no_wings", False),
+                        massive_legs=getattr(args, "massive_legs", False),
+                        slenderness=getattr(args, "slenderness", None),
+                        cog_shift_m=getattr(args, "cog_shift", 0.0) or 0.0,
+                        foot=getattr(args, "foot", "rigid"),
+                        allow_implausible=getattr(args, "allow_implausible", False))
+
+
+def perch_options(args):
+    """The perch job's options from the command line."""
+    from ..jobs.perch import PerchOptions
+
+    return PerchOptions(kinematics=args.kinematics, species=args.species, model=_model_options(args),
+                        cutoff_hz=args.cutoff_hz, toe_off_time_s=args.toe_off_time,
+                        sample_step_s=args.sample_step, aero=bool(args.aero))
+
+
+def _run_and_print(args, options, summary) -> int:
+    """Run one perch or ground job (``--out`` checked first) and print its JSON or summary."""
+    from ..jobs.run import run_job
+
+    output(args, "--out", directory=True)
+    info = run_job(options, out=args.out, figures=figures, force=args.force).info
+    if args.json:
+        print_json(info)
+        return 0
+    print(summary(info))
+    if args.out:
+        print(f"  wrote {args.out}/ (timeseries.csv, run.json, figures)")
+    return 0
+
+
+def _cmd_perch(args) -> int:
+    from ..jobs.summaries import format_perch
+
+    return _run_and_print(args, perch_options(args), format_perch)
+
+
+def _stiffness(text: str):
+    from ..dynamics.contact import STIFFNESS_PRESETS_N_PER_M
+
+    if text in STIFFNESS_PRESETS_N_PER_M:
+        return text
+    try:
+        return POSITIVE(text)
+    except argparse.ArgumentTypeError as err:
+        raise argparse.ArgumentTypeError(
+            f"expected {', '.join(STIFFNESS_PRESETS_N_PER_M)} or a number > 0 in N/m, got "
+            f"{text!r}") from err
+
+
+def _per_joint_arg(text: str):
+    """A number, or joint=value pairs separated by commas (each joint once)."""
+    usage = f"expected a number or joint=value pairs (tmt=500,ankle=500,...), got {text!r}"
+    try:
+        if "=" not in text:
+            return NON_NEGATIVE(text)
+        out = {}
+        for part in text.split(","):
+            name, _, value = part.partition("=")
+            name = name.strip()
+            if not name:
+                raise argparse.ArgumentTypeError(f"a value without a joint name; {usage}")
+            if name in out:
+                raise argparse.ArgumentTypeError(f"joint {name!r} given twice; {usage}")
+            out[name] = NON_NEGATIVE(value)
+        return out
+    except argparse.ArgumentTypeError as err:
+        if "joint" in str(err):
+            raise
+        raise argparse.ArgumentTypeError(f"{err}; {usage}") from err
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(usage) from err
+
+
+def ground_options(args, stiffness=None):
+    """The ground job's options from the command line."""
+    from ..jobs.ground import GroundOptions
+
+    return GroundOptions(kinematics=args.kinematics, species=args.species, model=_model_options(args),
+                         cutoff_hz=args.cutoff_hz,
+                         stiffness=args.stiffness if stiffness is None else stiffness,
+                         integrator=args.integrator, dt_s=args.dt, actuation=args.actuation,
+                         joint_stiffness=args.joint_stiffness, joint_damping=args.joint_damping,
+                         feedforward=bool(args.feedforward), foot_stiffness=args.foot_stiffness,
+                         foot_damping=args.foot_damping, aero=bool(args.aero),
+                         friction=getattr(args, "friction", "paper"), mu=getattr(args, "mu", 1.0))
+
+
+def _cmd_ground(args) -> int:
+    from ..jobs.summaries import format_ground
+
+    return _run_and_print(args, ground_options(args), format_ground)
+
+
+def add_trial_args(s, job) -> None:
+    """The options perch and ground share: the trial, the species and the model."""
+    from ..kinematics.trials import DEFAULT_SPECIES, DEFAULT_TRIALS
+
+    s.add_argument("kinematics", nargs="?", default=None,
+                   help=f"kinematics file (default: the bundled {DEFAULT_TRIALS[job]} "
+                   "trial, a reconstruction)")
+    s.add_argument("--species", default=DEFAULT_SPECIES[job],
+                   help="bundled species name or path to a species TOML")
+    s.add_argument("--cutoff-hz", type=POSITIVE, default=None,
+                   help="smoothing cut-off for 'sampling: dense' kinematics")
+    s.add_argument("--massive-legs", action="store_true",
+                   help="leg segments carry mass (default: massless legs, as the paper)")
+    s.add_argument("--slenderness", type=number(1.0), default=None,
+                   help="body spheroid length/width (default: the species value)")
+    s.add_argument("--cog-shift", type=number(), default=0.0,
+                   help="shift the body CoG forward along the body axis [m]")
+    s.add_argument("--allow-implausible", action="store_true",
+                   help="accept a morphology outside the plausible bird ranges "
+                   "(recorded in run.json)")
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--out", help="directory for timeseries.csv, run.json and figures")
+    s.add_argument("--force", action="store_true", help=FORCE_HELP)
+
+
+def add_parsers(sub) -> None:
+    from ..dynamics.actuation import ACTUATION_MODES
+    from ..dynamics.contact import FRICTION_LAWS, STIFFNESS_PRESETS_N_PER_M
+    from ..model.urdf import FOOT_MODELS
+    from ..simulate import INTEGRATOR_CHOICES
+
+    s = sub.add_parser("perch", help="perch take-off: gripping force and torque by inverse "
+                       "dynamics, CoP, stability windows")
+    add_trial_args(s, "perch")
+    s.add_argument("--no-wings", action="store_true", help="model without wings")
+    s.add_argument("--aero", action="store_true",
+                   help="add quasi-steady blade-element wing aerodynamics (still air)")
+    s.add_argument("--toe-off-time", type=POSITIVE, default=None,
+                   help="toe-off time T [s] (default: the file's toe_off_time_s)")
+    s.add_argument("--sample-step", type=POSITIVE, default=1e-3,
+                   help="time step for the inverse dynamics [s]")
+    s.set_defaults(func=_cmd_perch)
+
+    s = sub.add_parser("ground", help="ground take-off: forward simulation on compliant toe "
+                       "springs (rocking, stutter, tipping, take-off)")
+    add_trial_args(s, "ground")
+    s.add_argument("--stiffness", type=_stiffness, default="firm",
+                   help=", ".join(f"{k} ({v / 1e3:g} kN/m)" for k, v in STIFFNESS_PRESETS_N_PER_M.items())
+                   + " or a value in N/m")
+    s.add_argument("--integrator", choices=INTEGRATOR_CHOICES, default=None,
+                   help="default: rk4 for the paper's model, adaptive (implicit Radau) when "
+                   "joints are pd/elastic or the foot is articulated (those runs are stiff)")
+    s.add_argument("--dt", type=POSITIVE, default=1e-5, help="RK4 step [s] (paper: 1e-5)")
+    s.add_argument("--friction", choices=tuple(FRICTION_LAWS), default="paper",
+                   help="toe friction: " + "; ".join(f"{k}: {v}" for k, v in FRICTION_LAWS.items()))
+    s.add_argument("--mu", type=POSITIVE, default=1.0,
+                   help="friction coefficient of --friction coulomb [-] (default 1)")
+    s.add_argument("--actuation", choices=ACTUATION_MODES, default="kinematic",
+                   help="leg joints follow the kinematics exactly (the paper's), by PD "
+                   "tracking, or through series-elastic springs")
+    s.add_argument("--joint-stiffness", type=_per_joint_arg, default=None,
+                   help="pd K_p or elastic spring stiffness [N m/rad]: one number, or "
+                   "joint=value pairs, e.g. tmt=500,ankle=500,knee=300,hip=300")
+    s.add_argument("--joint-damping", type=_per_joint_arg, default=None,
+                   help="pd K_d or elastic damper [N m s/rad] (default: critically damped "
+                   "on each joint's locked inertia)")
+    s.add_argument("--feedforward", action="store_true",
+                   help="pd/elastic: add the fixed-foot inverse-dynamics torque")
+    s.add_argument("--foot", choices=FOOT_MODELS, default="rigid",
+                   help="one rigid foot segment (the paper's) or hallux + two digit-III "
+                   "segments on passive springs with three contacts")
+    s.add_argument("--foot-stiffness", type=POSITIVE, default=None,
+                   help="articulated foot joints' stiffness [N m/rad] (default 4, assumed)")
+    s.add_argument("--foot-damping", type=number(0.0), default=None,
+                   help="articulated foot joints' damping [N m s/rad] (default 0.02, assumed)")
+    s.add_argument("--wings", dest="no_wings", action="store_false", default=True,
+                   help="include the wings (default: none, as the paper's guinea fowl)")
+    s.add_argument("--aero", action="store_true",
+                   help="with --wings: blade-element wing aerodynamics (still air) as external "
+                   "forces (the trial needs wing motion: wing columns or x_wing_* metadata)")
+    s.set_defaults(func=_cmd_ground)

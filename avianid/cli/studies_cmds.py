@@ -1,0 +1,89 @@
+"""``reproduce``, ``bench`` and ``sweep``: the studies built on many jobs."""
+
+from __future__ import annotations
+
+import argparse
+import re
+
+from ._common import FORCE_HELP, number, output, print_json
+
+
+def _cmd_bench(args) -> int:
+    from ..studies.bench import format_bench, run_bench
+
+    r = run_bench(sweep=not args.no_sweep, repeats=args.repeats, dynamic=not args.no_dynamic)
+    if args.json:
+        print_json(r)
+    else:
+        print(format_bench(r))
+    return 0
+
+
+def _cmd_reproduce(args) -> int:
+    import time
+
+    from ..studies.reproduce_files import write_reproduction
+
+    output(args, "--out", directory=True)
+    t0 = time.perf_counter()
+    rep = write_reproduction(args.out, max_frames=args.max_frames, progress=not args.quiet,
+                             force=args.force)
+    n_ok = sum(r.agrees is True for r in rep.rows)
+    n_no = sum(r.agrees is False for r in rep.rows)
+    print(f"avianid reproduce: {n_ok} of {len(rep.rows)} paper statements agree, {n_no} do not "
+          f"(kinematics are reconstructions); {time.perf_counter() - t0:.1f} s")
+    print(f"  wrote {args.out}/REPORT.md, REPORT.html, figures/, csv/, replays/")
+    return 0
+
+
+_DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+
+
+def _cmd_sweep(args) -> int:
+    from ..errors import InputError
+    from ..studies.sweep import run_from_args
+    from ..studies.sweep.spec import MAX_CASES, case_limit
+
+    if args.workers is not None and args.workers < 0:
+        raise InputError(f"must be >= 0 (0: in-process), got {args.workers}", field="--workers")
+    if args.scheduler is not None:
+        scheme, sep, rest = args.scheduler.partition("://")
+        if not (sep and scheme in _DASK_SCHEMES and rest) and not re.fullmatch(
+                r"[\w.-]+:\d+", args.scheduler):
+            raise InputError(f"{args.scheduler!r} is not a Dask scheduler address; give "
+                             "tcp://HOST:PORT (or tls://, ws://, wss://, ucx://, inproc://)",
+                             field="--scheduler", value=args.scheduler)
+    output(args, "--out", directory=True)
+    with case_limit(args.max_cases or MAX_CASES):
+        return run_from_args(args)
+
+
+def add_parsers(sub) -> None:
+    s = sub.add_parser("reproduce", help="the whole paper on the bundled data: figures, CSV, "
+                       "HTML replays and REPORT.md (the main job)")
+    s.add_argument("--out", default="avianid-results", help="output directory")
+    s.add_argument("--force", action="store_true", help=FORCE_HELP)
+    s.add_argument("--max-frames", type=number(2, 100_000, integer=True), default=120,
+                   help="frames per HTML replay")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=_cmd_reproduce)
+
+    s = sub.add_parser("bench", help="measure the speed of the ground and perch jobs")
+    s.add_argument("--json", action="store_true")
+    s.add_argument("--repeats", type=number(1, 1000, integer=True), default=3)
+    s.add_argument("--no-sweep", action="store_true", help="skip the sweep throughput figure")
+    s.add_argument("--no-dynamic", action="store_true",
+                   help="skip the PD / series-elastic / articulated-foot runs")
+    s.set_defaults(func=_cmd_bench)
+
+    from ..studies import sweep
+    from ..studies.sweep import spec as sweep_spec
+
+    s = sub.add_parser("sweep", help="run a parameter sweep locally or on a Dask cluster",
+                       epilog=sweep.parameters_text(),
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    sweep.add_arguments(s)
+    s.add_argument("--max-cases", type=number(1, integer=True), default=None,
+                   help="allow a spec with more cases than the default limit "
+                   f"({sweep_spec.MAX_CASES})")
+    s.set_defaults(func=_cmd_sweep)
