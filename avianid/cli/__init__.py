@@ -17,7 +17,7 @@ import sys
 from ..errors import AvianidError
 from ._common import Parser, number, print_json  # noqa: F401  (re-exported for scripts)
 
-_COMMAND_MODULES = ("model_cmds", "kinematics_cmds", "runs", "replay_cmd", "studies_cmds")
+_COMMAND_MODULES = ("model_cmds", "kinematics_cmds", "runs", "replay_cmd", "studies_cmds", "export_cmds")
 
 
 def build_parser() -> argparse.ArgumentParser:

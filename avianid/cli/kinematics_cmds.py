@@ -42,7 +42,8 @@ def add_parsers(sub) -> None:
     s.add_argument("file")
     s.add_argument("--cutoff-hz", type=POSITIVE, default=None,
                    help="smoothing cut-off for 'sampling: dense' files")
-    s.add_argument("--to-mot", help="write the kinematics as an OpenSim .mot file")
+    s.add_argument("--to-mot", help="write the file's rows and joints as an OpenSim .mot file "
+                   "(every coordinate of a run, resampled, with its model: export-opensim)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_kinematics)
 

@@ -241,10 +241,10 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
     a result directory (``result_dir``; its own model) into ``out``; returns the info
     (files, coordinates, the negligible mass and where the coordinates came from)."""
     if (result_dir is None) == (species is None):
-        raise InputError("give either a result directory or --species, not both",
+        raise InputError("give a result directory or --species (one of the two)",
                          field="--species")
     in_range(step_s, "--step (step_s)", 1e-6, 0.1, unit="s", advice="e.g. 1e-3 s")
-    motion, loaded = None, None
+    motion, loaded, id_output = None, None, None
     if result_dir is not None:
         from .result_dir import load_result
 
@@ -275,7 +275,7 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
                                    motion.load_bodies)
             t = motion.coordinates.t
             files["inverse_dynamics_setup"] = f"{name}_inverse_dynamics_setup.xml"
-            files["inverse_dynamics_output"] = inverse_dynamics_setup(
+            id_output = inverse_dynamics_setup(
                 stage / files["inverse_dynamics_setup"], final, name, files["model"],
                 files["coordinates"], (float(t[0]), float(t[-1])), loads_xml)
     info = {"job": "export-opensim", "out": str(out), "model": name,
@@ -288,7 +288,7 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
         t = motion.coordinates.t
         info.update({"result_job": loaded.job, "step_s": step_s, "rows": int(t.size),
                      "t_start_s": float(t[0]), "t_end_s": float(t[-1]),
-                     "coordinates_source": motion.source})
+                     "coordinates_source": motion.source, "inverse_dynamics_output": id_output})
     return info
 
 

@@ -65,9 +65,14 @@ def mjcf_tree(robot, *, gravity=cv.GRAVITY_WORLD) -> ET.ElementTree:
             ET.SubElement(body, "joint", name=joint.name, type="hinge", axis=_vec(joint.axis),
                           range=_vec((joint.limit.lower, joint.limit.upper)))
         mass, com, inertia = inertials[name]
-        ET.SubElement(body, "inertial", pos=_vec(com), mass=repr(mass),
-                      fullinertia=_vec((inertia[0, 0], inertia[1, 1], inertia[2, 2],
-                                        inertia[0, 1], inertia[0, 2], inertia[1, 2])))
+        if np.count_nonzero(inertia - np.diag(np.diag(inertia))) == 0:
+            # MuJoCo checks a full inertia's eigenvalues against a larger bound than mjMINVAL
+            ET.SubElement(body, "inertial", pos=_vec(com), mass=repr(mass),
+                          diaginertia=_vec(np.diag(inertia)))
+        else:
+            ET.SubElement(body, "inertial", pos=_vec(com), mass=repr(mass),
+                          fullinertia=_vec((inertia[0, 0], inertia[1, 1], inertia[2, 2],
+                                            inertia[0, 1], inertia[0, 2], inertia[1, 2])))
         _geoms(body, links[name])
         for fj in frames.get(name, ()):
             ET.SubElement(body, "site", name=fj.child, pos=_vec(fj.origin[:3, 3]))

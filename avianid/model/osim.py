@@ -15,7 +15,8 @@ inverse dynamics.
 Links without mass (the paper's massless legs, the wing's intermediate joint links) get
 :data:`NEGLIGIBLE_MASS_KG` at their origin with inertia :data:`NEGLIGIBLE_INERTIA_KG_M2`
 about each axis: OpenSim 4.6 rejects a chain of massless bodies.  Their weight and inertial
-forces are below 1e-11 of the bird's weight (``tests/test_opensim_export.py`` measures it),
+forces change the perch reactions by less than 1e-11 of the bird's weight and the moments
+by less than 1e-9 of m g L_max (``tests/test_opensim_export.py`` measures both),
 and the .osim's total mass exceeds the URDF's by the count of such links times that mass
 (:func:`negligible_mass_links`).
 
@@ -36,8 +37,9 @@ from .urdf import ModelVariant, build_robot
 
 NEGLIGIBLE_MASS_KG = 1e-14
 """Mass given to every massless link in the .osim and MJCF models [kg]."""
-NEGLIGIBLE_INERTIA_KG_M2 = 1e-14
-"""Principal moment of inertia of those links about each axis [kg m^2]."""
+NEGLIGIBLE_INERTIA_KG_M2 = 2e-15
+"""Principal moment of inertia of those links about each axis [kg m^2] (MuJoCo refuses
+moving bodies with a moment of inertia below its mjMINVAL, 1e-15)."""
 
 ROOT_JOINT = "root_joint"
 ROOT_COORDINATES: tuple[str, ...] = ("root_pitch", "root_x", "root_y")
