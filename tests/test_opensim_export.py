@@ -203,13 +203,15 @@ def test_ground_export_carries_the_toe_forces(tmp_path):
     assert np.median(residual[loaded]) < 0.05, np.median(residual[loaded])
 
 
-def test_cli_export_opensim(tmp_path, perch_with_wings):
+def test_cli_export_opensim(tmp_path, capsys):
+    from avianid.cli import main
+
     r = run_cli("export-opensim", "--species", "diamond_dove", "--out", str(tmp_path / "m"), "--json")
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in (tmp_path / "m").iterdir() if not p.name.startswith(".")) == [
         "diamond_dove.osim"]
-    r = run_cli("export-opensim", "--out", str(tmp_path / "x"))
-    assert r.returncode == 2 and "one of the two" in r.stderr
-    r = run_cli("export-opensim", str(tmp_path), "--species", "diamond_dove", "--out", str(tmp_path / "x"))
-    assert r.returncode == 2 and "one of the two" in r.stderr
+    for argv in (["--out", str(tmp_path / "x")],
+                 [str(tmp_path), "--species", "diamond_dove", "--out", str(tmp_path / "x")]):
+        assert main(["export-opensim", *argv]) == 2
+        assert "one of the two" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()

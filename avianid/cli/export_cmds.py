@@ -28,9 +28,10 @@ def _cmd_export_opensim(args) -> int:
         print_json(info)
         return 0
     print(f"wrote {args.out}/: {', '.join(info['files'].values())}")
-    print(f"  {len(info['coordinates'])} coordinates; massless links "
-          f"({', '.join(info['negligible_mass_links']) or 'none'}) carry "
-          f"{info['negligible_mass_kg']:g} kg each")
+    light = info["negligible_mass_links"]
+    print(f"  {len(info['coordinates'])} coordinates; " + (
+        f"massless links ({', '.join(light)}) carry {info['negligible_mass_kg']:g} kg each"
+        if light else "no massless links"))
     if "rows" in info:
         print(f"  {info['rows']} rows every {info['step_s']:g} s over [{info['t_start_s']:g}, "
               f"{info['t_end_s']:g}] s; coordinates from the {info['coordinates_source']}")
