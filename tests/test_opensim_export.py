@@ -24,6 +24,8 @@ from avianid.model.osim import NEGLIGIBLE_MASS_KG, ROOT_COORDINATES, negligible_
 from .conftest import run_cli
 
 osim = pytest.importorskip("opensim")
+osim.Logger.removeFileSink()  # no opensim.log in the working directory
+osim.Logger.setLevelString("warn")
 
 G = 9.81
 TOL_SOLVER = 1e-9  # of m g (forces) and m g L_max (moments)
