@@ -217,3 +217,41 @@ def test_cli_export_opensim(tmp_path, capsys):
         assert main(["export-opensim", *argv]) == 2
         assert "one of the two" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+
+
+def test_result_whose_kinematics_file_is_gone_is_exported_from_its_table(tmp_path):
+    import shutil
+
+    from avianid._paths import KINEMATICS_DIR
+
+    trial = tmp_path / "dove.csv"
+    shutil.copy(KINEMATICS_DIR / "diamond_dove_perch.csv", trial)
+    job = perch_job(PerchOptions(kinematics=trial, model=ModelOptions(wings=False),
+                                 compare_without_wings=False))
+    write_result(tmp_path / "result", job)
+    motion = job_trial("perch", trial, job.result.bird, wings=False, cutoff_hz=None).motion
+    trial.unlink()
+    info = export_opensim(tmp_path / "osim", result_dir=tmp_path / "result", step_s=5e-4)
+    assert info["coordinates_source"].startswith("timeseries.csv coordinates")
+    mot = read_mot(tmp_path / "osim" / info["files"]["coordinates"])
+    assert info["rows"] == mot.t.size == 2 * job.result.trajectory.t.size - 1
+    # on the result's own samples the interpolation returns the stored (9-digit) values
+    traj = job.result.trajectory
+    cols = [traj.joint_names.index(n) for n in mot.labels[3:]]
+    np.testing.assert_allclose(mot.si_values()[::2, 3:], traj.q[:, cols], rtol=0, atol=1e-8)
+    # between them the cubic spline through the 1 kHz samples stays close to the motion
+    # (measured 1.2e-6 rad, at the knots of the trial, where its jerk steps)
+    q = motion.evaluate(mot.t)[0][:, [motion.joint_names.index(n) for n in mot.labels[3:]]]
+    err = np.abs(mot.si_values()[:, 3:] - q)
+    assert err.max() < 1e-5, err.max()
+
+
+def test_export_of_a_directory_that_is_not_a_result_is_refused(tmp_path):
+    from avianid.errors import InputError
+
+    (tmp_path / "notes").mkdir()
+    with pytest.raises(InputError, match="not a complete avianid result"):
+        export_opensim(tmp_path / "osim", result_dir=tmp_path / "notes")
+    with pytest.raises(InputError, match="--step"):
+        export_opensim(tmp_path / "osim", species="diamond_dove", step_s=1.0)
+    assert not (tmp_path / "osim").exists()
