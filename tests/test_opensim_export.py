@@ -255,3 +255,12 @@ def test_export_of_a_directory_that_is_not_a_result_is_refused(tmp_path):
     with pytest.raises(InputError, match="--step"):
         export_opensim(tmp_path / "osim", species="diamond_dove", step_s=1.0)
     assert not (tmp_path / "osim").exists()
+
+
+def test_export_into_the_result_itself_is_refused(perch_with_wings):
+    from avianid.errors import InputError
+
+    result = perch_with_wings[2].parent / "result"
+    with pytest.raises(InputError, match="the result directory itself"):
+        export_opensim(result, result_dir=result)
+    assert (result / "run.json").is_file()

@@ -251,6 +251,9 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
         if model is not None:
             raise InputError("a result directory carries its own model options; drop the "
                              "model options or export --species instead", field="--no-wings")
+        if os.path.realpath(out) == os.path.realpath(result_dir):
+            raise InputError("is the result directory itself; the export would replace the "
+                             "result: give another --out", source=str(out), field="--out")
         loaded = load_result(result_dir)
         bird = loaded.bird
         motion = result_motion(loaded, step_s)
