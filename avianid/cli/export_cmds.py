@@ -35,6 +35,8 @@ def _cmd_export_opensim(args) -> int:
     if "rows" in info:
         print(f"  {info['rows']} rows every {info['step_s']:g} s over [{info['t_start_s']:g}, "
               f"{info['t_end_s']:g}] s; coordinates from the {info['coordinates_source']}")
+    if info.get("warning"):
+        print(f"  warning: {info['warning']}")
     return 0
 
 

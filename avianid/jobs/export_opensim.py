@@ -292,6 +292,9 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
         info.update({"result_job": loaded.job, "step_s": step_s, "rows": int(t.size),
                      "t_start_s": float(t[0]), "t_end_s": float(t[-1]),
                      "coordinates_source": motion.source, "inverse_dynamics_output": id_output})
+        if loaded.info.get("aero"):
+            info["warning"] = ("the result's blade-element wing forces are not exported: "
+                               "OpenSim's inverse dynamics leaves them out of the reactions")
     return info
 
 
