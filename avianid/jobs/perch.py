@@ -25,6 +25,7 @@ from ..errors import InputError
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
+from .sign_changes import DEFAULT_MIN_HOLD_OVER_T, sign_change_summary
 
 MAX_SAMPLES = 200_000
 """Most inverse-dynamics samples one perch job computes (refused up front past it)."""
@@ -69,8 +70,14 @@ def perch_windows(reactions: Reactions) -> stability.StabilityWindows:
                                        body_weight_n=reactions.weight_n)
 
 
-def summarise(reactions: Reactions, windows: stability.StabilityWindows) -> dict:
-    """Headline numbers of a perch trial, normalised as in the paper (fig. 9)."""
+def summarise(reactions: Reactions, windows: stability.StabilityWindows, *,
+              min_sign_hold_over_T: float = DEFAULT_MIN_HOLD_OVER_T) -> dict:
+    """Headline numbers of a perch trial, normalised as in the paper (fig. 9).
+
+    The zero crossings of F_y and F_x count only when the new sign holds for
+    ``min_sign_hold_over_T`` of T (:mod:`avianid.jobs.sign_changes`); ``sign_changes``
+    gives every counted crossing and the longest interval of each sign of F_x, F_y and the
+    grip torque over the whole record."""
     T = reactions.toe_off_time_s
     if not T or T <= 0:
         raise InputError("the perch summary needs the toe-off time T (toe_off_time_s > 0)",
@@ -83,15 +90,22 @@ def summarise(reactions: Reactions, windows: stability.StabilityWindows) -> dict
         raise InputError(f"no samples with t/T <= {VALID_T_OVER_T}", field="t")
     i_pk = int(np.argmax(np.where(valid, fxy[:, 1], -np.inf)))
     ext = np.interp(VALID_T_OVER_T, tt, windows.extension_deg)
+    signs = {name: sign_change_summary(reactions.t, y, T, min_sign_hold_over_T)
+             for name, y in (("horizontal_force", fxy[:, 0]), ("vertical_force", fxy[:, 1]),
+                             ("grip_torque", torque))}
+
+    def first(name, to):
+        return next((c["t_over_T"] for c in signs[name]["crossings"] if c["to"] == to),
+                    float("nan"))
+
     return {
         "toe_off_time_s": float(T),
         "valid_region_t_over_T": VALID_T_OVER_T,
         "peak_vertical_force_over_weight": float(fxy[i_pk, 1]),
         "peak_vertical_force_t_over_T": float(tt[i_pk]),
         "min_vertical_force_over_weight": float(np.min(fxy[valid, 1])),
-        "vertical_force_zero_crossing_over_T": _first_crossing(tt, fxy[:, 1], rising=True),
-        "horizontal_force_turns_negative_over_T": _first_crossing(
-            tt, fxy[:, 0], rising=False, start=int(np.argmax(fxy[:, 0] > 0))),
+        "vertical_force_zero_crossing_over_T": first("vertical_force", "positive"),
+        "horizontal_force_turns_negative_over_T": first("horizontal_force", "negative"),
         "peak_grip_torque_normalised": float(np.max(torque[valid])),
         "min_grip_torque_normalised": float(np.min(torque[valid])),
         "window_extension_deg_at_disengagement": float(ext),
@@ -100,6 +114,8 @@ def summarise(reactions: Reactions, windows: stability.StabilityWindows) -> dict
         "peak_com_acceleration_g": float(np.max(np.hypot(*(
             reactions.com_acceleration_world[valid].T))) / 9.81),
         "peak_resultant_force_over_weight": float(np.max(np.hypot(*fxy[valid].T))),
+        "sign_changes": {"min_hold_over_T": min_sign_hold_over_T,
+                         "min_hold_s": min_sign_hold_over_T * float(T), **signs},
     }
 
 

@@ -45,6 +45,13 @@ def format_perch(info: dict) -> str:
         f"peak {info['peak_vertical_force_over_weight']:.3f}")
     add(f"  horizontal force F_x turns negative at t/T = "
         f"{info['horizontal_force_turns_negative_over_T']:.3f}")
+    signs = info.get("sign_changes")
+    if signs:
+        fx, fy = signs["horizontal_force"], signs["vertical_force"]
+        add(f"  (a crossing counts when the new sign holds >= {signs['min_hold_over_T']:g} T; "
+            f"longest F_x > 0 {fx['longest_positive_interval_over_T']:.3f} T, F_x < 0 "
+            f"{fx['longest_negative_interval_over_T']:.3f} T, F_y > 0 "
+            f"{fy['longest_positive_interval_over_T']:.3f} T)")
     add(f"  grip torque T/(m g L_max): min {info['min_grip_torque_normalised']:.3f}, "
         f"peak {info['peak_grip_torque_normalised']:.3f} (positive nose-up)")
     add(f"  window extension by the grip at t/T = 0.7: "
