@@ -18,13 +18,21 @@ def _model_options(args):
                         allow_implausible=getattr(args, "allow_implausible", False))
 
 
+def _data_options(args) -> dict:
+    """The interpolation and force-plate options perch and ground share."""
+    return {"interpolation": getattr(args, "interpolation", None),
+            "force_plate": getattr(args, "force_plate", None),
+            "force_plate_offset_s": getattr(args, "force_plate_offset", None)}
+
+
 def perch_options(args):
     """The perch job's options from the command line."""
     from ..jobs.perch import PerchOptions
 
     return PerchOptions(kinematics=args.kinematics, species=args.species, model=_model_options(args),
                         cutoff_hz=args.cutoff_hz, toe_off_time_s=args.toe_off_time,
-                        sample_step_s=args.sample_step, aero=bool(args.aero))
+                        sample_step_s=args.sample_step, aero=bool(args.aero),
+                        **_data_options(args))
 
 
 def _run_and_print(args, options, summary) -> int:
@@ -96,7 +104,8 @@ def ground_options(args, stiffness=None):
                          joint_stiffness=args.joint_stiffness, joint_damping=args.joint_damping,
                          feedforward=bool(args.feedforward), foot_stiffness=args.foot_stiffness,
                          foot_damping=args.foot_damping, aero=bool(args.aero),
-                         friction=getattr(args, "friction", "paper"), mu=getattr(args, "mu", 1.0))
+                         friction=getattr(args, "friction", "paper"), mu=getattr(args, "mu", 1.0),
+                         **_data_options(args))
 
 
 def _cmd_ground(args) -> int:
@@ -116,6 +125,16 @@ def add_trial_args(s, job) -> None:
                    help="bundled species name or path to a species TOML")
     s.add_argument("--cutoff-hz", type=POSITIVE, default=None,
                    help="smoothing cut-off for 'sampling: dense' kinematics")
+    s.add_argument("--interpolation", choices=("cubic", "quintic"), default=None,
+                   help="spline through 'sampling: knots' data (overrides the file's "
+                   "'interpolation'; default cubic, the paper's): quintic for densely, exactly "
+                   "sampled motion")
+    s.add_argument("--force-plate", metavar="GRF", default=None,
+                   help="force-plate record to compare (CSV time_s, fx_n, fy_n[, cop_x_m, mz_n_m] "
+                   "or an OpenSim external-loads .mot): force on the bird, +x forward, +y up")
+    s.add_argument("--force-plate-offset", metavar="S", type=number(), default=None,
+                   help="time offset [s] of the record (run time = record time + S); default: "
+                   "estimated by cross-correlating F_y")
     s.add_argument("--massive-legs", action="store_true",
                    help="leg segments carry mass (default: massless legs, as the paper)")
     s.add_argument("--slenderness", type=number(1.0), default=None,

@@ -192,6 +192,9 @@ class GroundOptions:
     friction: the toes' friction law, "paper" | "loaded" | "coulomb"
         (:data:`avianid.dynamics.contact.FRICTION_LAWS`).
     mu: the "coulomb" law's friction coefficient [-].
+    interpolation: "cubic" or "quintic" for 'sampling: knots' files; None: the file's (cubic).
+    force_plate: a force-plate record to compare (:mod:`avianid.jobs.force_plate`).
+    force_plate_offset_s: its time offset [s]; None: estimated from F_y.
     """
 
     kinematics: str | Path | None = None
@@ -213,8 +216,14 @@ class GroundOptions:
     t_end_s: float | None = None
     friction: str = "paper"
     mu: float = 1.0
+    interpolation: str | None = None
+    force_plate: str | Path | None = None
+    force_plate_offset_s: float | None = None
 
     def __post_init__(self) -> None:
+        from .force_plate import check_force_plate_options
+
+        check_force_plate_options(self.interpolation, self.force_plate, self.force_plate_offset_s)
         from ..dynamics.contact import STIFFNESS_PRESETS_N_PER_M
         from ..errors import UnknownNameError
         from ..simulate import INTEGRATOR_CHOICES
@@ -262,6 +271,8 @@ class GroundJob:
     info: dict
     result: GroundResult
     toe_off_time_s: float | None
+    force_plate: object | None = None
+    """The :class:`avianid.jobs.force_plate.ForcePlateComparison`, with a force plate."""
 
 
 def _named_for_the_cli(fn, *a, **kw):
@@ -296,7 +307,7 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
     trial = None
     if motion is None:
         trial = job_trial("ground", options.kinematics, bird, wings=opts.wings,
-                          cutoff_hz=options.cutoff_hz)
+                          cutoff_hz=options.cutoff_hz, interpolation=options.interpolation)
         if opts.wings and not trial.has_wings:
             raise InputError("the trial has no wing motion (wing columns or x_wing_* metadata); "
                              "drop --wings (and --aero) or use a trial with wing motion",
@@ -358,4 +369,13 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
             "experimental_toe_off_time_s": toe_off, "model_options": opts.to_dict(),
             "allow_implausible": bird.morphology.allow_implausible,
             **result.summary}
-    return GroundJob(options=options, info=info, result=result, toe_off_time_s=toe_off)
+    info["interpolation"] = trial.interpolation if trial is not None else None
+    plate = None
+    if options.force_plate is not None:
+        from .force_plate import force_plate_comparison, ground_loads
+
+        plate = force_plate_comparison(options.force_plate, ground_loads(result.simulation),
+                                       options.force_plate_offset_s)
+        info["force_plate"] = plate.info
+    return GroundJob(options=options, info=info, result=result, toe_off_time_s=toe_off,
+                     force_plate=plate)

@@ -81,11 +81,12 @@ def job_bird(species: str | Path | Morphology, model: ModelOptions) -> BirdModel
 
 
 def job_trial(job: str, kinematics: str | Path | None, bird: BirdModel, *, wings: bool,
-              cutoff_hz: float | None) -> Trial:
+              cutoff_hz: float | None, interpolation: str | None = None) -> Trial:
     """The job's trial: ``kinematics`` (bundled name or file; None: the job's bundled
-    reconstruction) read with the model's joint limits."""
+    reconstruction) read with the model's joint limits; ``interpolation`` overrides the
+    file's ("cubic" or "quintic", knots only)."""
     return load_trial(kinematics or DEFAULT_TRIALS[job], wings=wings, limits=bird.joint_limits(),
-                      cutoff_hz=cutoff_hz)
+                      cutoff_hz=cutoff_hz, interpolation=interpolation)
 
 
 __all__ = ["DEFAULT_SPECIES", "DEFAULT_TRIALS", "ModelOptions", "job_bird", "job_trial"]

@@ -24,6 +24,7 @@ from ..dynamics.inverse import Reactions, support_reactions
 from ..errors import InputError
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
+from .force_plate import ForcePlateComparison, check_force_plate_options, force_plate_comparison, perch_loads
 from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
 from .sign_changes import DEFAULT_MIN_HOLD_OVER_T, sign_change_summary
 
@@ -119,7 +120,8 @@ def summarise(reactions: Reactions, windows: stability.StabilityWindows, *,
     }
 
 
-def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None) -> PerchResult:
+def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None,
+              min_sign_hold_over_T: float = DEFAULT_MIN_HOLD_OVER_T) -> PerchResult:
     """Inverse dynamics, windows and summary of one perch trial.
 
     ``bird``: ground-kind model (its root is held at the perch); ``trajectory``: sampled
@@ -137,7 +139,8 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None) 
                             moment_contact=reactions.moment_contact + d[:, 2])
     windows = perch_windows(reactions)
     return PerchResult(bird=bird, trajectory=trajectory, reactions=reactions, windows=windows,
-                       summary=summarise(reactions, windows))
+                       summary=summarise(reactions, windows,
+                                         min_sign_hold_over_T=min_sign_hold_over_T))
 
 
 # ---------------------------------------------------------------------------------------
@@ -157,6 +160,9 @@ class PerchOptions:
     sample_step_s: time step of the inverse dynamics [s].
     aero: add the wings' blade-element aerodynamics (still air); needs wings.
     compare_without_wings: with wings, also run the wingless model (the wings' effect).
+    interpolation: "cubic" or "quintic" for 'sampling: knots' files; None: the file's (cubic).
+    force_plate: a force-plate record to compare (:mod:`avianid.jobs.force_plate`).
+    force_plate_offset_s: its time offset [s]; None: estimated from F_y.
     """
 
     kinematics: str | Path | None = None
@@ -167,8 +173,12 @@ class PerchOptions:
     sample_step_s: float = 1e-3
     aero: bool = False
     compare_without_wings: bool = True
+    interpolation: str | None = None
+    force_plate: str | Path | None = None
+    force_plate_offset_s: float | None = None
 
     def __post_init__(self) -> None:
+        check_force_plate_options(self.interpolation, self.force_plate, self.force_plate_offset_s)
         in_range(self.sample_step_s, "--sample-step (sample_step_s)", 1e-6, 0.05, unit="s",
                  advice="the paper samples every 1e-3 s")
         if self.toe_off_time_s is not None:
@@ -186,6 +196,7 @@ class PerchJob:
     info: dict
     result: PerchResult
     without_wings: PerchResult | None
+    force_plate: ForcePlateComparison | None = None
 
 
 def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
@@ -196,7 +207,7 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
                          field="--aero")
     bird = job_bird(options.species, opts)
     trial = job_trial("perch", options.kinematics, bird, wings=opts.wings,
-                      cutoff_hz=options.cutoff_hz)
+                      cutoff_hz=options.cutoff_hz, interpolation=options.interpolation)
     T = options.toe_off_time_s if options.toe_off_time_s is not None else trial.toe_off_time_s
     if not T:
         raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
@@ -235,4 +246,11 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
                                                    / sn["peak_vertical_force_over_weight"] - 1)
         info["wing_effect_peak_grip_torque"] = (s["peak_grip_torque_normalised"]
                                                 / sn["peak_grip_torque_normalised"] - 1)
-    return PerchJob(options=options, info=info, result=result, without_wings=no_wings)
+    info["interpolation"] = trial.interpolation
+    plate = None
+    if options.force_plate is not None:
+        plate = force_plate_comparison(options.force_plate, perch_loads(result.reactions, VALID_T_OVER_T),
+                                       options.force_plate_offset_s)
+        info["force_plate"] = plate.info
+    return PerchJob(options=options, info=info, result=result, without_wings=no_wings,
+                    force_plate=plate)

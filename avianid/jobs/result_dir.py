@@ -84,10 +84,11 @@ def job_figures(job: PerchJob | GroundJob) -> dict:
     job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
     """
     if isinstance(job, PerchJob):
-        return {"result": job.result, "without_wings": job.without_wings}
+        return {"result": job.result, "without_wings": job.without_wings,
+                "force_plate": job.force_plate}
     info = job.info
     return {"results": {str(info["stiffness"]): job.result.simulation}, "bird": job.result.bird,
-            "toe_off_time_s": info["experimental_toe_off_time_s"]}
+            "toe_off_time_s": info["experimental_toe_off_time_s"], "force_plate": job.force_plate}
 
 
 def write_result(out: str | Path, job: PerchJob | GroundJob, *,

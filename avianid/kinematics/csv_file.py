@@ -36,6 +36,7 @@ time_s,toe,ankle,knee,hip
 | `source` | yes | where the numbers come from: citation, figure, video file, digitiser |
 | `angle_unit` | no | `deg` (default) or `rad` |
 | `sampling` | no | `knots` (default; sparse, interpolated exactly) or `dense` (noisy, smoothed) |
+| `interpolation` | no | knots only: `cubic` (default, the paper's) or `quintic` (dense exact data; 6+ rows) |
 | `toe_off_time_s` | no | time [s] the toes lose contact, within the time span |
 | `notes` | no | free text |
 | `target_<name>` | no | a validation target, kept as text (e.g. `target_peak_fy_over_mg: 2`) |
@@ -125,7 +126,7 @@ from ._tables import (
 )
 from ._validate import _check_finite
 from .angles import ABSOLUTE_SEGMENTS, absolute_to_relative, anatomical_to_relative, find_limit_violation
-from .splines import MIN_SPLINE_KNOTS
+from .splines import INTERPOLATIONS, MIN_QUINTIC_KNOTS, MIN_SPLINE_KNOTS
 from .trajectory import JointMotion
 
 __all__ = [
@@ -161,7 +162,7 @@ SEGMENT_ALIASES: dict[str, tuple[str, ...]] = {
 
 
 _META_REQUIRED = ("species", "convention", "provenance", "source")
-_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes")
+_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes", "interpolation")
 
 
 def _columns_for(convention: str):
@@ -185,6 +186,8 @@ class KinematicsMetadata:
     notes: str = ""
     extra: tuple[tuple[str, str], ...] = ()
     """``target_*`` and ``x_*`` keys, in file order, values as text."""
+    interpolation: str | None = None
+    """``sampling: knots`` only: "cubic" or "quintic"; None (absent): cubic."""
 
     def __post_init__(self):
         _check_metadata(self, "metadata")
@@ -205,6 +208,15 @@ def _check_metadata(md, source: str) -> None:
         if getattr(md, key) not in valid:
             raise InputError(f"must be one of {', '.join(valid)}; got '{getattr(md, key)}'",
                              source=source, field=key, value=getattr(md, key))
+    interp = getattr(md, "interpolation", None)
+    if interp is not None:
+        if interp not in INTERPOLATIONS:
+            raise InputError(f"must be one of {', '.join(INTERPOLATIONS)}; got '{interp}'",
+                             source=source, field="interpolation", value=interp)
+        if md.sampling != "knots":
+            raise InputError("applies to 'sampling: knots' files only ('sampling: dense' data "
+                             "are smoothed by a quintic smoothing spline); remove the line",
+                             source=source, field="interpolation", value=interp)
     if md.toe_off_time_s is not None and not math.isfinite(md.toe_off_time_s):
         raise InputError("must be a finite time [s]", source=source, field="toe_off_time_s",
                          value=md.toe_off_time_s)
@@ -283,6 +295,10 @@ class KinematicsFile:
         if self.metadata.sampling == "knots" and t.size < MIN_SPLINE_KNOTS:
             raise InputError(f"has {t.size} knot(s); a cubic spline needs at least "
                              f"{MIN_SPLINE_KNOTS}", source=src, field="time_s")
+        if self.metadata.interpolation == "quintic" and t.size < MIN_QUINTIC_KNOTS:
+            raise InputError(f"has {t.size} knot(s); 'interpolation: quintic' needs at least "
+                             f"{MIN_QUINTIC_KNOTS} (or use 'interpolation: cubic')", source=src,
+                             field="time_s")
         toff = self.metadata.toe_off_time_s
         if toff is not None and not (t[0] <= toff <= t[-1]):
             raise InputError(f"toe_off_time_s = {toff} s is outside the data "
@@ -350,17 +366,37 @@ class KinematicsFile:
                 source=self.source, field=label, row=i + 1, value=float(written))
         return q
 
+    def interpolation_used(self, interpolation: str | None = None) -> str:
+        """How :meth:`motion` makes the motion: "cubic" or "quintic" (``sampling: knots``;
+        ``interpolation`` overrides the metadata, default cubic) or "smoothing"
+        (``sampling: dense``, where ``interpolation`` must be None)."""
+        if interpolation is not None and interpolation not in INTERPOLATIONS:
+            raise InputError(f"must be one of {', '.join(INTERPOLATIONS)}", field="--interpolation",
+                             value=interpolation)
+        if self.metadata.sampling == "dense":
+            if interpolation is not None:
+                raise InputError("--interpolation applies to 'sampling: knots' files; this file's "
+                                 "dense samples are smoothed (--cutoff-hz)", source=self.source,
+                                 field="--interpolation", value=interpolation)
+            return "smoothing"
+        return interpolation or self.metadata.interpolation or "cubic"
+
     def motion(self, *, cutoff_hz: float | None = None, bc_type="not-a-knot",
-               hold_ends: bool = False) -> JointMotion:
-        """Time-continuous motion of :attr:`joint_names`: an interpolating cubic spline for
-        ``sampling: knots`` (``bc_type`` as in ``JointMotion.cubic_spline``), a smoothing
-        spline with ``cutoff_hz`` (required) for ``sampling: dense``."""
+               hold_ends: bool = False, interpolation: str | None = None) -> JointMotion:
+        """Time-continuous motion of :attr:`joint_names`: an interpolating spline for
+        ``sampling: knots`` (:meth:`interpolation_used`: the cubic, ``bc_type`` as in
+        ``JointMotion.cubic_spline``, or the quintic), a smoothing spline with
+        ``cutoff_hz`` (required) for ``sampling: dense``."""
         q = self.relative()
+        how = self.interpolation_used(interpolation)
         if self.metadata.sampling == "knots":
             if cutoff_hz is not None:
                 raise InputError("cutoff_hz applies to 'sampling: dense' files; this file has "
                                  "knots, which are interpolated exactly", source=self.source,
                                  field="cutoff_hz", value=cutoff_hz)
+            if how == "quintic":
+                return JointMotion.quintic_spline(self.t, q, self.joint_names, source=self.source,
+                                                  hold_ends=hold_ends)
             return JointMotion.cubic_spline(self.t, q, self.joint_names, bc_type=bc_type,
                                             source=self.source, hold_ends=hold_ends)
         if cutoff_hz is None:
@@ -433,7 +469,7 @@ def read_kinematics(path: str | Path, *, convention: str | None = None,
         line = raw["toe_off_time_s"][1]
         meta["toe_off_time_s"] = _parse_float(str(meta["toe_off_time_s"]), source,
                                               "toe_off_time_s", None, line)
-    for key in ("convention", "angle_unit", "provenance", "sampling"):
+    for key in ("convention", "angle_unit", "provenance", "sampling", "interpolation"):
         if key in meta:
             meta[key] = str(meta[key]).strip().lower()
     # check first so that the messages carry the file's name (the constructor checks again)
@@ -469,6 +505,8 @@ def write_kinematics(path: str | Path, data: KinematicsFile) -> None:
     lines = [f"# species: {md.species}", f"# convention: {md.convention}",
              f"# angle_unit: {md.angle_unit}", f"# provenance: {md.provenance}",
              f"# source: {md.source}", f"# sampling: {md.sampling}"]
+    if md.interpolation is not None:
+        lines.append(f"# interpolation: {md.interpolation}")
     if md.toe_off_time_s is not None:
         lines.append(f"# toe_off_time_s: {_fmt(md.toe_off_time_s)}")
     if md.notes:

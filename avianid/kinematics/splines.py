@@ -21,6 +21,8 @@ from ..errors import InputError
 from ._validate import _check_finite, _check_names, _check_time
 
 __all__ = [
+    "INTERPOLATIONS",
+    "MIN_QUINTIC_KNOTS",
     "MIN_SMOOTHING_SAMPLES",
     "MIN_SPLINE_KNOTS",
     "TIME_TOLERANCE_S",
@@ -29,6 +31,13 @@ __all__ = [
 
 MIN_SPLINE_KNOTS = 4
 """A cubic needs four points to be determined; fewer knots give no acceleration information."""
+
+MIN_QUINTIC_KNOTS = 6
+"""An interpolating quintic needs six points."""
+
+INTERPOLATIONS = ("cubic", "quintic")
+"""Interpolating splines through knots: the paper's not-a-knot cubic, or a not-a-knot quintic
+(:func:`_interpolating_quintic`)."""
 
 MIN_SMOOTHING_SAMPLES = 8
 
@@ -180,6 +189,17 @@ def _smoothing_quintic(tau: np.ndarray, y: np.ndarray, lam: float) -> si.BSpline
                          "resample the file to fewer samples", field="--cutoff-hz",
                          value=lam) from None
     return si.BSpline(knots, coef, k)
+
+
+def _interpolating_quintic(t: np.ndarray, q: np.ndarray) -> si.BSpline:
+    """The quintic spline through every sample (``t`` (n,), ``q`` (n, nj)), n >= 6.
+
+    scipy's ``make_interp_spline(k=5)`` with its default boundary conditions: "not-a-knot"
+    for odd degree, i.e. the knots at the second and third samples from each end are
+    removed, so the first three (and last three) intervals share one polynomial and
+    nothing is imposed on the end derivatives.  q is C4, the acceleration C2.
+    """
+    return si.make_interp_spline(t, q, k=5, axis=0)
 
 
 def _bspline_to_block(spline: si.BSpline, x: np.ndarray, t0: float, scale: float) -> _PolyBlock:

@@ -24,12 +24,14 @@ import scipy.interpolate as si
 from ..errors import InputError, UnknownNameError
 from ._validate import _check_names, _check_time, _check_units, _frozen_array
 from .splines import (
+    MIN_QUINTIC_KNOTS,
     MIN_SMOOTHING_SAMPLES,
     MIN_SPLINE_KNOTS,
     TIME_TOLERANCE_S,
     _bspline_to_block,
     _check_knots,
     _FunctionBlock,
+    _interpolating_quintic,
     _PolyBlock,
     _smoothing_quintic,
 )
@@ -189,6 +191,24 @@ class JointMotion:
             raise InputError(f"bad spline boundary condition: {err}", source=source,
                              field="bc_type", value=bc_type) from err
         block = _PolyBlock(spline.x, np.transpose(spline.c, (1, 0, 2)))
+        return cls([block], names, units, hold_ends=hold_ends)
+
+    @classmethod
+    def quintic_spline(cls, t_knots: np.ndarray, q_knots: np.ndarray,
+                       joint_names: Sequence[str], *, units: Sequence[str] | None = None,
+                       source: str | None = None, hold_ends: bool = False) -> JointMotion:
+        """Interpolating quintic spline through knots (not-a-knot ends, scipy's
+        ``make_interp_spline(k=5)``).
+
+        ``t_knots``: (n,) [s], strictly increasing, n >= 6; ``q_knots``: (n, n_joints).  The
+        spline passes through every knot; q is C4, the acceleration C2.  On densely and
+        exactly sampled smooth motion (e.g. 1 kHz analytic angles) its accelerations are
+        orders of magnitude more accurate than the cubic's (error ~h^4 against ~h^2); on
+        sparse digitised knots it may overshoot more than the cubic between them.
+        """
+        t, q, names = _check_knots(t_knots, q_knots, joint_names, source, MIN_QUINTIC_KNOTS,
+                                   "a quintic spline")
+        block = _bspline_to_block(_interpolating_quintic(t, q), t, 0.0, 1.0)
         return cls([block], names, units, hold_ends=hold_ends)
 
     @classmethod

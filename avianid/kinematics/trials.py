@@ -59,6 +59,8 @@ class Trial:
     motion: JointMotion
     has_wings: bool
     toe_off_time_s: float | None
+    interpolation: str = "cubic"
+    """How the leg motion was made: "cubic" or "quintic" (knots) or "smoothing" (dense)."""
 
     @property
     def reconstructed(self) -> bool:
@@ -113,11 +115,12 @@ def _wing_params(extras: dict[str, str], source: str):
 
 
 def load_trial(name_or_path: str | Path, *, wings: bool = True, limits=None,
-               cutoff_hz: float | None = None) -> Trial:
-    """Read a trial; ``wings=False`` drops any wing motion (for wingless models)."""
+               cutoff_hz: float | None = None, interpolation: str | None = None) -> Trial:
+    """Read a trial; ``wings=False`` drops any wing motion (for wingless models);
+    ``interpolation`` ("cubic" or "quintic") overrides the file's for ``sampling: knots``."""
     path = trial_path(name_or_path)
     kf = read_kinematics(path, limits=limits)
-    motion = kf.motion(cutoff_hz=cutoff_hz)
+    motion = kf.motion(cutoff_hz=cutoff_hz, interpolation=interpolation)
     has_wing_columns = any(c in ALL_WING_JOINTS for c in kf.columns)
     params = _wing_params(kf.metadata.extras, str(path))
     has_wings = has_wing_columns or params is not None
@@ -129,7 +132,8 @@ def load_trial(name_or_path: str | Path, *, wings: bool = True, limits=None,
     elif not wings and has_wing_columns:
         motion = _select(motion, LEG_JOINTS)
     return Trial(path=path, file=kf, motion=motion, has_wings=has_wings and wings,
-                 toe_off_time_s=kf.metadata.toe_off_time_s)
+                 toe_off_time_s=kf.metadata.toe_off_time_s,
+                 interpolation=kf.interpolation_used(interpolation))
 
 
 def _select(motion: JointMotion, names) -> JointMotion:
