@@ -21,6 +21,7 @@ from .dynamics.aero import WingAeroParams, aero_support_wrench, aero_wrench_worl
 from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M, SpringDamperContact, contact_stiffness
 from .dynamics.inverse import Reactions, support_reactions
 from .errors import AvianidError, InputError, MorphologyError, SimulationError, UnknownNameError
+from .jobs.force_plate import ForcePlateComparison, compare_force_plate, ground_loads, perch_loads
 from .jobs.ground import GroundResult, run_ground, simulation_options, simulation_windows
 from .jobs.perch import PerchResult, run_perch
 from .jobs.result_dir import load_result
@@ -41,6 +42,7 @@ from .kinematics import (
                        write_kinematics,
                        write_mot,
 )
+from .kinematics.force_plate_file import ForcePlateRecord, read_force_plate
 from .kinematics.trials import Trial, bundled_trials, load_trial
 from .kinematics.wing import WingKinematicsParams, wing_motion
 from .model.bird import BirdModel, build_model, load_bird, load_urdf
@@ -81,3 +83,6 @@ __all__ = [
     "UnknownNameError", "wing_motion", "WingAeroParams", "WingKinematicsParams", "write_kinematics",
     "write_mot"
 ]
+# force plates (avianid.jobs.force_plate, avianid.kinematics.force_plate_file)
+__all__ += ["compare_force_plate", "ForcePlateComparison", "ForcePlateRecord", "ground_loads",
+            "perch_loads", "read_force_plate"]

@@ -83,12 +83,13 @@ def job_figures(job: PerchJob | GroundJob) -> dict:
 
     job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
     """
+    # with a force-plate record, also its comparison (the overlay figure)
+    plate = {} if job.force_plate is None else {"force_plate": job.force_plate}
     if isinstance(job, PerchJob):
-        return {"result": job.result, "without_wings": job.without_wings,
-                "force_plate": job.force_plate}
+        return {"result": job.result, "without_wings": job.without_wings, **plate}
     info = job.info
     return {"results": {str(info["stiffness"]): job.result.simulation}, "bird": job.result.bird,
-            "toe_off_time_s": info["experimental_toe_off_time_s"], "force_plate": job.force_plate}
+            "toe_off_time_s": info["experimental_toe_off_time_s"], **plate}
 
 
 def write_result(out: str | Path, job: PerchJob | GroundJob, *,

@@ -23,6 +23,7 @@ _EXPORTS = {
     "write_static_html": "scene",
     "LiveViewer": "server",
     "plot_joint_compliance": "compliance",
+    "plot_force_plate": "force_plate_figure",
 }
 
 __all__ = sorted(_EXPORTS)
