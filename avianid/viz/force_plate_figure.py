@@ -62,7 +62,8 @@ def plot_force_plate(comparison: ForcePlateComparison, *, title: str | None = No
     axes[0].legend(fontsize=8)
     offset = info["time_offset_s"]
     how = "estimated from F_y" if info["time_offset_estimated"] else "given"
-    fig.suptitle(title or f"Force plate {Path(str(info['source'])).name} against the prediction "
+    name = Path(info["source"]).name if info.get("source") else "record"
+    fig.suptitle(title or f"Force plate {name} against the prediction "
                  f"(time offset {1e3 * offset:.2f} ms, {how})", fontsize=10)
     return _finish(fig, path)
 
