@@ -44,15 +44,18 @@ def _predicted(t_end=2.0):
 
 
 def _record(offset_s, sigma_x=0.0, sigma_y=0.0, seed=0, pad_s=0.5, t_end=2.0, **extra):
-    """The run's loads on a grid of the run's step shifted by ``offset_s`` (record time =
-    run time - offset), padded by ``pad_s`` each side, plus noise."""
+    """The run's loads as a plate whose clock runs ``offset_s`` behind the run's (record
+    time = run time - offset), sampled on the record's own grid of the run's step (whole
+    multiples of DT, so a fractional offset falls between samples), padded by ``pad_s``
+    each side, plus noise.  A whole-sample offset puts the run's samples on the record's."""
     k = int(round(pad_s / DT))
-    t_run = np.arange(-k, int(round(t_end / DT)) + k + 1) * DT
+    t_rec = (np.arange(-k, int(round(t_end / DT)) + k + 1) - round(offset_s / DT)) * DT
+    t_run = t_rec + offset_s
     rng = np.random.default_rng(seed)
     f = np.c_[_fx(t_run) + sigma_x * rng.standard_normal(t_run.size),
               _fy(t_run) + sigma_y * rng.standard_normal(t_run.size)]
     cols = {"cop_x_m": COP + 0 * t_run, "moment_z_n_m": COP * f[:, 1]}
-    return ForcePlateRecord(t_run - offset_s, f, **{k: cols[k] for k in extra if extra[k]})
+    return ForcePlateRecord(t_rec, f, **{k: cols[k] for k in extra if extra[k]})
 
 
 def test_zero_noise_record_given_offset_has_round_off_errors():
@@ -250,3 +253,12 @@ def test_ground_job_hook(tmp_path, ground_sim):
     assert info["force_plate"]["rms_error_fy_over_weight"] < 1e-8
     assert info["force_plate"]["rms_error_cop_x_m"] < 1e-8
     assert info["interpolation"] == "cubic"
+
+
+def test_text_summaries_report_the_plate():
+    from avianid.jobs.summaries import _force_plate_line
+
+    info = {"force_plate": compare_force_plate(_record(0.137, cop_x_m=True), _predicted()).info}
+    (line,) = _force_plate_line(info)
+    assert "estimated from F_y" in line and "137.00 ms" in line and "R^2 of F_y 1.000" in line
+    assert _force_plate_line({}) == []

@@ -7,6 +7,20 @@ def _when(x) -> str:
     return "none" if x is None else f"{x:.4f} s"
 
 
+def _force_plate_line(info: dict) -> list[str]:
+    fp = info.get("force_plate")
+    if not fp:
+        return []
+    how = "estimated from F_y" if fp["time_offset_estimated"] else "given"
+    cop = (f", CoP {1e3 * fp['rms_error_cop_x_m']:.1f} mm" if fp.get("rms_error_cop_x_m") is not None
+           else "")
+    return [f"  force plate {fp['source']}: time offset {1e3 * fp['time_offset_s']:.2f} ms ({how}); "
+            f"RMS error F_x {fp['rms_error_fx_over_weight']:.3f}, F_y {fp['rms_error_fy_over_weight']:.3f} "
+            f"m g{cop}; R^2 of F_y {fp['r2_fy']:.3f}; peak F_y measured "
+            f"{fp['peak_fy_measured_over_weight']:.3f}, predicted "
+            f"{fp['peak_fy_predicted_over_weight']:.3f} m g"]
+
+
 def format_model_info(info: dict) -> str:
     """``avianid info``'s text.
 
@@ -59,6 +73,7 @@ def format_perch(info: dict) -> str:
     if "wing_effect_peak_vertical_force" in info:
         add(f"  wings: peak F_y {100 * info['wing_effect_peak_vertical_force']:+.1f} %, "
             f"peak torque {100 * info['wing_effect_peak_grip_torque']:+.1f} %")
+    lines += _force_plate_line(info)
     return "\n".join(lines)
 
 
@@ -107,6 +122,7 @@ def format_ground(info: dict) -> str:
             f"{info['foot_options']['stiffness_n_m_per_rad']:g} N m/rad)")
     add(f"  {info['integrator']}: {info['dynamics_evaluations']} dynamics evaluations in "
         f"{info['wall_time_s']:.3f} s")
+    lines += _force_plate_line(info)
     return "\n".join(lines)
 
 
