@@ -71,16 +71,17 @@ def test_zero_noise_record_given_offset_has_round_off_errors():
 
 
 @pytest.mark.parametrize("offset", [0.137, -0.2113, 0.05035])
-def test_estimated_offset_recovers_the_known_one_within_a_tenth_of_a_sample(offset):
+def test_estimated_offset_recovers_the_known_one_within_a_hundredth_of_a_sample(offset):
     """Zero noise: the correlation peak lies at the known lag; the parabola puts a
-    fractional offset (0.05035 s = 50.35 samples) within 0.1 sample of the truth."""
+    fractional offset (0.05035 s = 50.35 samples) within 0.01 sample of the truth (2e-5
+    measured; the whole-sample lag alone would be 0.35 sample off)."""
     rec = _record(offset)
     est, r = estimate_time_offset(rec, _predicted())
-    assert abs(est - offset) < 0.1 * DT
+    assert abs(est - offset) < 0.01 * DT
     assert r > 0.999
     c = compare_force_plate(rec, _predicted())
     assert c.info["time_offset_estimated"] is True
-    assert c.info["rms_error_fy_over_weight"] < 2e-3  # sub-sample misalignment and resampling
+    assert c.info["rms_error_fy_over_weight"] < 1e-4  # 4e-6 measured: resampling between samples
 
 
 def test_noisy_record_rms_errors_match_the_noise_and_offset_within_one_sample():
