@@ -24,7 +24,9 @@ from ..dynamics.inverse import Reactions, support_reactions
 from ..errors import InputError
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
+from .force_plate import ForcePlateComparison, check_force_plate_options, force_plate_comparison, perch_loads
 from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
+from .sign_changes import DEFAULT_MIN_HOLD_OVER_T, sign_change_summary
 
 MAX_SAMPLES = 200_000
 """Most inverse-dynamics samples one perch job computes (refused up front past it)."""
@@ -69,8 +71,14 @@ def perch_windows(reactions: Reactions) -> stability.StabilityWindows:
                                        body_weight_n=reactions.weight_n)
 
 
-def summarise(reactions: Reactions, windows: stability.StabilityWindows) -> dict:
-    """Headline numbers of a perch trial, normalised as in the paper (fig. 9)."""
+def summarise(reactions: Reactions, windows: stability.StabilityWindows, *,
+              min_sign_hold_over_T: float = DEFAULT_MIN_HOLD_OVER_T) -> dict:
+    """Headline numbers of a perch trial, normalised as in the paper (fig. 9).
+
+    The zero crossings of F_y and F_x count only when the new sign holds for
+    ``min_sign_hold_over_T`` of T (:mod:`avianid.jobs.sign_changes`); ``sign_changes``
+    gives every counted crossing and the longest interval of each sign of F_x, F_y and the
+    grip torque over the whole record."""
     T = reactions.toe_off_time_s
     if not T or T <= 0:
         raise InputError("the perch summary needs the toe-off time T (toe_off_time_s > 0)",
@@ -83,15 +91,22 @@ def summarise(reactions: Reactions, windows: stability.StabilityWindows) -> dict
         raise InputError(f"no samples with t/T <= {VALID_T_OVER_T}", field="t")
     i_pk = int(np.argmax(np.where(valid, fxy[:, 1], -np.inf)))
     ext = np.interp(VALID_T_OVER_T, tt, windows.extension_deg)
+    signs = {name: sign_change_summary(reactions.t, y, T, min_sign_hold_over_T)
+             for name, y in (("horizontal_force", fxy[:, 0]), ("vertical_force", fxy[:, 1]),
+                             ("grip_torque", torque))}
+
+    def first(name, to):
+        return next((c["t_over_T"] for c in signs[name]["crossings"] if c["to"] == to),
+                    float("nan"))
+
     return {
         "toe_off_time_s": float(T),
         "valid_region_t_over_T": VALID_T_OVER_T,
         "peak_vertical_force_over_weight": float(fxy[i_pk, 1]),
         "peak_vertical_force_t_over_T": float(tt[i_pk]),
         "min_vertical_force_over_weight": float(np.min(fxy[valid, 1])),
-        "vertical_force_zero_crossing_over_T": _first_crossing(tt, fxy[:, 1], rising=True),
-        "horizontal_force_turns_negative_over_T": _first_crossing(
-            tt, fxy[:, 0], rising=False, start=int(np.argmax(fxy[:, 0] > 0))),
+        "vertical_force_zero_crossing_over_T": first("vertical_force", "positive"),
+        "horizontal_force_turns_negative_over_T": first("horizontal_force", "negative"),
         "peak_grip_torque_normalised": float(np.max(torque[valid])),
         "min_grip_torque_normalised": float(np.min(torque[valid])),
         "window_extension_deg_at_disengagement": float(ext),
@@ -100,10 +115,13 @@ def summarise(reactions: Reactions, windows: stability.StabilityWindows) -> dict
         "peak_com_acceleration_g": float(np.max(np.hypot(*(
             reactions.com_acceleration_world[valid].T))) / 9.81),
         "peak_resultant_force_over_weight": float(np.max(np.hypot(*fxy[valid].T))),
+        "sign_changes": {"min_hold_over_T": min_sign_hold_over_T,
+                         "min_hold_s": min_sign_hold_over_T * float(T), **signs},
     }
 
 
-def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None) -> PerchResult:
+def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None,
+              min_sign_hold_over_T: float = DEFAULT_MIN_HOLD_OVER_T) -> PerchResult:
     """Inverse dynamics, windows and summary of one perch trial.
 
     ``bird``: ground-kind model (its root is held at the perch); ``trajectory``: sampled
@@ -121,7 +139,8 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None) 
                             moment_contact=reactions.moment_contact + d[:, 2])
     windows = perch_windows(reactions)
     return PerchResult(bird=bird, trajectory=trajectory, reactions=reactions, windows=windows,
-                       summary=summarise(reactions, windows))
+                       summary=summarise(reactions, windows,
+                                         min_sign_hold_over_T=min_sign_hold_over_T))
 
 
 # ---------------------------------------------------------------------------------------
@@ -141,6 +160,9 @@ class PerchOptions:
     sample_step_s: time step of the inverse dynamics [s].
     aero: add the wings' blade-element aerodynamics (still air); needs wings.
     compare_without_wings: with wings, also run the wingless model (the wings' effect).
+    interpolation: "cubic" or "quintic" for 'sampling: knots' files; None: the file's (cubic).
+    force_plate: a force-plate record to compare (:mod:`avianid.jobs.force_plate`).
+    force_plate_offset_s: its time offset [s]; None: estimated from F_y.
     """
 
     kinematics: str | Path | None = None
@@ -151,8 +173,12 @@ class PerchOptions:
     sample_step_s: float = 1e-3
     aero: bool = False
     compare_without_wings: bool = True
+    interpolation: str | None = None
+    force_plate: str | Path | None = None
+    force_plate_offset_s: float | None = None
 
     def __post_init__(self) -> None:
+        check_force_plate_options(self.interpolation, self.force_plate, self.force_plate_offset_s)
         in_range(self.sample_step_s, "--sample-step (sample_step_s)", 1e-6, 0.05, unit="s",
                  advice="the paper samples every 1e-3 s")
         if self.toe_off_time_s is not None:
@@ -170,6 +196,7 @@ class PerchJob:
     info: dict
     result: PerchResult
     without_wings: PerchResult | None
+    force_plate: ForcePlateComparison | None = None
 
 
 def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
@@ -180,7 +207,7 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
                          field="--aero")
     bird = job_bird(options.species, opts)
     trial = job_trial("perch", options.kinematics, bird, wings=opts.wings,
-                      cutoff_hz=options.cutoff_hz)
+                      cutoff_hz=options.cutoff_hz, interpolation=options.interpolation)
     T = options.toe_off_time_s if options.toe_off_time_s is not None else trial.toe_off_time_s
     if not T:
         raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
@@ -219,4 +246,11 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
                                                    / sn["peak_vertical_force_over_weight"] - 1)
         info["wing_effect_peak_grip_torque"] = (s["peak_grip_torque_normalised"]
                                                 / sn["peak_grip_torque_normalised"] - 1)
-    return PerchJob(options=options, info=info, result=result, without_wings=no_wings)
+    info["interpolation"] = trial.interpolation
+    plate = None
+    if options.force_plate is not None:
+        plate = force_plate_comparison(options.force_plate, perch_loads(result.reactions, VALID_T_OVER_T),
+                                       options.force_plate_offset_s)
+        info["force_plate"] = plate.info
+    return PerchJob(options=options, info=info, result=result, without_wings=no_wings,
+                    force_plate=plate)
