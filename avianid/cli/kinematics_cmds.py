@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..errors import InputError
 from ._common import POSITIVE, number, output, print_json
 
 
@@ -24,16 +25,68 @@ def _cmd_kinematics(args) -> int:
     return 0
 
 
+def _map_pairs(values) -> dict[str, str]:
+    """--map MODEL=LANDMARK pairs -> {file name: landmark name}."""
+    out = {}
+    for text in values or ():
+        model, sep, name = text.partition("=")
+        if not sep or not model.strip() or not name.strip():
+            raise InputError("expected MODEL=LANDMARK, e.g. --map toe_front=digit3 (the model's "
+                             "landmark name = the file's body-part name)", field="--map",
+                             value=text)
+        out[name.strip()] = model.strip()
+    return out
+
+
+def _names(values) -> list[str]:
+    return [n.strip() for v in values or () for n in v.split(",") if n.strip()]
+
+
+def _cutoff(text: str):
+    if text.strip().lower() == "auto":
+        return "auto"
+    return POSITIVE(text)
+
+
 def _cmd_landmarks(args) -> int:
     from ..jobs.conversions import convert_landmarks
 
     output(args, "--out", directory=False)
-    ang = convert_landmarks(args.file, fps=args.fps, facing=args.facing, y_axis=args.y_axis,
-                            max_length_variation=args.max_length_variation,
-                            species=args.species, out=args.out)
-    print(ang.lengths.summary())
+    conv = convert_landmarks(args.file, fps=args.fps, facing=args.facing, y_axis=args.y_axis,
+                             max_length_variation=args.max_length_variation,
+                             species=args.species, out=args.out, names=_map_pairs(args.map),
+                             ignore=_names(args.ignore), min_likelihood=args.min_likelihood,
+                             max_gap_frames=args.max_gap_frames, cutoff_hz=args.cutoff_hz,
+                             toe_off_time_s=args.toe_off_time, sagittal_axes=args.sagittal_axes)
+    if args.json:
+        print_json(conv.to_dict())
+        return 0
+    print(conv.angles.lengths.summary())
+    for name, frames in conv.landmarks.filled:
+        print(f"likelihood below {args.min_likelihood}: {name} interpolated in {frames} frame(s)")
+    if conv.projection:
+        p = conv.projection
+        print(f"sagittal plane ({p.method}): forward {[round(v, 4) for v in p.forward]}, up "
+              f"{[round(v, 4) for v in p.up]} (lab axes); out-of-plane RMS "
+              f"{1e3 * p.out_of_plane_rms_m:.3g} mm")
+    if conv.residual:
+        r = conv.residual
+        joints = ", ".join(f"{c} {r.channel_cutoff_hz[i]:.3g}" for i, c in enumerate(r.channels))
+        print(f"cut-off {conv.cutoff_hz:.4g} Hz by residual analysis (Winter; per joint: "
+              f"{joints} Hz; the highest is used)")
+    else:
+        print(f"cut-off {conv.cutoff_hz:.4g} Hz (given)")
+    if conv.toe_off:
+        print(f"toe-off {conv.toe_off_time_s:.6g} s (row {conv.toe_off.row}), detected: "
+              f"{conv.toe_off.rule}")
+    elif conv.toe_off_time_s is not None:
+        print(f"toe-off {conv.toe_off_time_s:.6g} s (given)")
+    else:
+        print(f"toe-off not detected: {conv.toe_off_error}")
     if args.out:
-        print(f"wrote {args.out} ({len(ang.t)} frames, relative joint angles, sampling: dense)")
+        print(f"wrote {args.out} ({len(conv.angles.t)} frames, relative joint angles plus "
+              "foot_absolute_angle and body_absolute_angle [deg], sampling: dense, cutoff_hz "
+              "and toe_off_time_s in the metadata)")
     return 0
 
 
@@ -46,8 +99,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_kinematics)
 
-    s = sub.add_parser("landmarks", help="digitised 2D landmarks -> joint angles, with a "
-                       "segment-length (digitising error) check")
+    s = sub.add_parser("landmarks", help="digitised 2D landmarks or C3D markers -> joint angles "
+                       "ready for perch/ground, with a segment-length (digitising error) check")
     s.add_argument("file")
     s.add_argument("--fps", type=number(0.0, 1e7, lo_open=True), default=None,
                    help="frame rate (DeepLabCut/DLTdv)")
@@ -56,5 +109,23 @@ def add_parsers(sub) -> None:
     s.add_argument("--max-length-variation", type=number(0.0, 1.0, lo_open=True), default=0.05,
                    help="warn when a segment length varies more than this fraction")
     s.add_argument("--species", default="unknown", help="species name for the output file")
-    s.add_argument("--out", help="write a relative-convention kinematics CSV")
+    s.add_argument("--ignore", action="append", metavar="NAME",
+                   help="body part or marker to leave out (repeatable or comma-separated)")
+    s.add_argument("--map", action="append", metavar="MODEL=LANDMARK",
+                   help="the file's name LANDMARK gives the model landmark MODEL (repeatable)")
+    s.add_argument("--min-likelihood", type=number(0.0, 1.0), default=None, metavar="P",
+                   help="DeepLabCut: drop points below this likelihood; interior gaps up to "
+                   "--max-gap-frames are interpolated linearly, longer gaps are an error")
+    s.add_argument("--max-gap-frames", type=number(0, 1e6, integer=True), default=5,
+                   help="longest low-likelihood gap interpolated (default 5 frames)")
+    s.add_argument("--cutoff-hz", type=_cutoff, default="auto", metavar="auto|HZ",
+                   help="smoothing cut-off written into the output; auto (default): Winter's "
+                   "residual analysis")
+    s.add_argument("--toe-off-time", type=number(), default=None, metavar="S",
+                   help="toe-off time [s] (default: detected from the toe landmarks)")
+    s.add_argument("--sagittal-axes", default=None, metavar="AXES",
+                   help="C3D: lab axes forward,up (e.g. x,z or -y,z) or 'fit' (default; "
+                   "'fit:y' if y is up)")
+    s.add_argument("--out", help="write a kinematics CSV ready for perch/ground")
+    s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_landmarks)

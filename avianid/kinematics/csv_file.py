@@ -37,6 +37,7 @@ time_s,toe,ankle,knee,hip
 | `angle_unit` | no | `deg` (default) or `rad` |
 | `sampling` | no | `knots` (default; sparse, interpolated exactly) or `dense` (noisy, smoothed) |
 | `toe_off_time_s` | no | time [s] the toes lose contact, within the time span |
+| `cutoff_hz` | no | smoothing cut-off [Hz] for `sampling: dense` (used when none is passed) |
 | `notes` | no | free text |
 | `target_<name>` | no | a validation target, kept as text (e.g. `target_peak_fy_over_mg: 2`) |
 | `x_<name>` | no | any other user key, kept verbatim |
@@ -66,6 +67,12 @@ columns are errors that list the valid names.
 All four leg joints (or all five segments) are required.  Wing columns may be added in any
 convention, by their model names (`left_shoulder_elevation`, ..., `right_wrist_twist`); they
 are always model coordinates.
+
+Two measured-angle columns may be added in any convention: `foot_absolute_angle` and
+`body_absolute_angle`, the directions of the foot (rear toe -> front toe) and of the back
+line anticlockwise from the horizontal as measured on the video, in `angle_unit` (`avianid
+landmarks` writes them).  They are read, unit-checked and kept (`KinematicsFile.column`) but
+never drive the model: the model's foot stays on the perch or ground.
 
 | model name | accepted column names |
 |---|---|
@@ -161,14 +168,16 @@ SEGMENT_ALIASES: dict[str, tuple[str, ...]] = {
 
 
 _META_REQUIRED = ("species", "convention", "provenance", "source")
-_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes")
+_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes", "cutoff_hz")
+MEASURED_ANGLE_COLUMNS = ("foot_absolute_angle", "body_absolute_angle")
+"""Video-measured absolute angles a file may carry; kept, never used by the model."""
 
 
 def _columns_for(convention: str):
     """(alias -> canonical, required canonical names) for a convention."""
     if convention == "absolute":
-        return _alias_map(SEGMENT_ALIASES, ALL_WING_JOINTS), ABSOLUTE_SEGMENTS
-    return _alias_map(JOINT_ALIASES, ALL_WING_JOINTS), LEG_JOINTS
+        return _alias_map(SEGMENT_ALIASES, ALL_WING_JOINTS + MEASURED_ANGLE_COLUMNS), ABSOLUTE_SEGMENTS
+    return _alias_map(JOINT_ALIASES, ALL_WING_JOINTS + MEASURED_ANGLE_COLUMNS), LEG_JOINTS
 
 
 @dataclass(frozen=True)
@@ -183,6 +192,7 @@ class KinematicsMetadata:
     sampling: str = "knots"
     toe_off_time_s: float | None = None
     notes: str = ""
+    cutoff_hz: float | None = None
     extra: tuple[tuple[str, str], ...] = ()
     """``target_*`` and ``x_*`` keys, in file order, values as text."""
 
@@ -208,6 +218,12 @@ def _check_metadata(md, source: str) -> None:
     if md.toe_off_time_s is not None and not math.isfinite(md.toe_off_time_s):
         raise InputError("must be a finite time [s]", source=source, field="toe_off_time_s",
                          value=md.toe_off_time_s)
+    if md.cutoff_hz is not None and not (math.isfinite(md.cutoff_hz) and md.cutoff_hz > 0):
+        raise InputError("must be a positive frequency [Hz]", source=source, field="cutoff_hz",
+                         value=md.cutoff_hz)
+    if md.cutoff_hz is not None and md.sampling != "dense":
+        raise InputError("applies to 'sampling: dense' files only (knots are interpolated "
+                         "exactly)", source=source, field="cutoff_hz", value=md.cutoff_hz)
     for key, _ in md.extra:
         if not (key.startswith("target_") or key.startswith("x_")):
             raise InputError("extra keys must start with 'target_' or 'x_'", source=source,
@@ -354,7 +370,8 @@ class KinematicsFile:
                hold_ends: bool = False) -> JointMotion:
         """Time-continuous motion of :attr:`joint_names`: an interpolating cubic spline for
         ``sampling: knots`` (``bc_type`` as in ``JointMotion.cubic_spline``), a smoothing
-        spline with ``cutoff_hz`` (required) for ``sampling: dense``."""
+        spline with ``cutoff_hz`` (default: the file's ``cutoff_hz``; one is required) for
+        ``sampling: dense``."""
         q = self.relative()
         if self.metadata.sampling == "knots":
             if cutoff_hz is not None:
@@ -364,8 +381,11 @@ class KinematicsFile:
             return JointMotion.cubic_spline(self.t, q, self.joint_names, bc_type=bc_type,
                                             source=self.source, hold_ends=hold_ends)
         if cutoff_hz is None:
+            cutoff_hz = self.metadata.cutoff_hz
+        if cutoff_hz is None:
             raise InputError("'sampling: dense' data must be smoothed: pass cutoff_hz (the "
-                             "smoother's -6 dB frequency)", source=self.source,
+                             "smoother's -6 dB frequency) or add '# cutoff_hz: ...' to the file "
+                             "(avianid landmarks --cutoff-hz auto picks one)", source=self.source,
                              field="cutoff_hz")
         return JointMotion.smoothing(self.t, q, self.joint_names, cutoff_hz=cutoff_hz,
                                      source=self.source, hold_ends=hold_ends)
@@ -429,10 +449,9 @@ def read_kinematics(path: str | Path, *, convention: str | None = None,
     if missing:
         raise InputError(f"missing metadata {missing}: add lines like '# {missing[0]}: ...' "
                          "before the header", source=source, field=missing[0])
-    if "toe_off_time_s" in meta:
-        line = raw["toe_off_time_s"][1]
-        meta["toe_off_time_s"] = _parse_float(str(meta["toe_off_time_s"]), source,
-                                              "toe_off_time_s", None, line)
+    for key in ("toe_off_time_s", "cutoff_hz"):
+        if key in meta:
+            meta[key] = _parse_float(str(meta[key]), source, key, None, raw[key][1])
     for key in ("convention", "angle_unit", "provenance", "sampling"):
         if key in meta:
             meta[key] = str(meta[key]).strip().lower()
@@ -471,6 +490,8 @@ def write_kinematics(path: str | Path, data: KinematicsFile) -> None:
              f"# source: {md.source}", f"# sampling: {md.sampling}"]
     if md.toe_off_time_s is not None:
         lines.append(f"# toe_off_time_s: {_fmt(md.toe_off_time_s)}")
+    if md.cutoff_hz is not None:
+        lines.append(f"# cutoff_hz: {_fmt(md.cutoff_hz)}")
     if md.notes:
         lines.append(f"# notes: {md.notes}")
     lines += [f"# {k}: {v}" for k, v in md.extra]

@@ -31,6 +31,7 @@ from .landmarks import LANDMARK_NAMES, Landmarks
 
 __all__ = [
     "LANDMARK_ALIASES",
+    "MAX_GAP_FRAMES",
     "read_landmarks",
 ]
 
@@ -47,11 +48,16 @@ LANDMARK_ALIASES: dict[str, tuple[str, ...]] = {
 }
 
 
+MAX_GAP_FRAMES = 5
+"""Longest run of low-likelihood frames [frames] refilled by interpolation by default."""
+
+
 def read_landmarks(path: str | Path, *, fps: float | None = None,
                    names: Mapping[str, str] | None = None, y_axis: str | None = None,
                    facing: str | None = None, unit: str | None = None,
                    ignore: Sequence[str] = (), camera: int = 1,
-                   min_likelihood: float | None = None) -> Landmarks:
+                   min_likelihood: float | None = None,
+                   max_gap_frames: int = MAX_GAP_FRAMES) -> Landmarks:
     """Per-frame 2D landmarks from a DeepLabCut, DLTdv or plain CSV file.
 
     Landmark names are ``kinematics.LANDMARK_NAMES`` (case-insensitive, with aliases):
@@ -80,11 +86,17 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
       ``<landmark>_x``, ``<landmark>_y`` pairs.  y up unless ``y_axis: down``.
 
     ``y_axis`` ("up"/"down") and ``facing`` ("right"/"left": the way the bird faces in the
-    image) override the defaults; the result has x forward and y up.  ``names`` may also
-    rename DeepLabCut body parts or plain columns.  Columns for other body parts are an error
-    unless listed in ``ignore``.  Any NaN (an undigitised point) is an error naming the frame:
-    trim or fill the data first.  DeepLabCut likelihoods are checked against
-    ``min_likelihood`` if given, otherwise not used.
+    image) override the defaults; the result has x forward and y up.  ``names`` (file name ->
+    landmark name, ``--map LANDMARK=NAME`` on the command line) may also rename DeepLabCut
+    body parts or plain columns.  Columns for other body parts are an error unless listed in
+    ``ignore`` (``--ignore``).  Any NaN (an undigitised point) is an error naming the frame:
+    trim or fill the data first.
+
+    DeepLabCut likelihoods are used only with ``min_likelihood``: a point whose likelihood is
+    below it is dropped and refilled by linear interpolation between the same landmark's
+    neighbouring accepted frames, when the gap is interior and at most ``max_gap_frames``
+    frames long; a longer gap, or one at the first or last frame, is an error naming the
+    landmark and frames.  The refilled frames are counted in :attr:`Landmarks.filled`.
     """
     source, lines = _read_lines(path)
     if not any(ln.strip() for ln in lines):
@@ -102,7 +114,15 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         raise InputError("must be a positive frame rate [Hz]", source=source, field="fps",
                          value=fps)
     rename = {_norm(k): v for k, v in (names or {}).items()}
+    alias = _alias_map(LANDMARK_ALIASES)
+    for point, target in (names or {}).items():
+        if _norm(target) not in alias:
+            raise InputError(f"--map {target}={point}: '{target}' is not a landmark; valid: "
+                             f"{', '.join(LANDMARK_NAMES)}", source=source, field=point)
     ignored = {_norm(n) for n in ignore}
+    if not isinstance(max_gap_frames, int) or max_gap_frames < 0:
+        raise InputError("must be a whole number of frames >= 0", source=source,
+                         field="max_gap_frames", value=max_gap_frames)
     layout = _landmark_layout(lines, start, source, bool(names), camera)
     labels, data, point_cols, frame_col, time_kind, fmt_y, likelihood = layout
     y_axis = (y_axis or meta.get("y_axis") or fmt_y).strip().lower()
@@ -114,7 +134,6 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
                          value=facing)
 
     # map point names -> landmark names
-    alias = _alias_map(LANDMARK_ALIASES)
     chosen: dict[str, tuple[int, int, str]] = {}
     for point, (cx, cy) in point_cols.items():
         key = _norm(point)
@@ -123,9 +142,10 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
             continue
         canon = alias.get(_norm(target))
         if canon is None:
-            raise InputError(f"unknown landmark; valid: {', '.join(LANDMARK_NAMES)} (or "
-                             "aliases, see read_landmarks), or list it in ignore=",
-                             source=source, field=labels[cx])
+            raise InputError(f"'{point}' is not a landmark; valid: {', '.join(LANDMARK_NAMES)} "
+                             f"(or aliases, see read_landmarks). Ignore it (--ignore {point}; "
+                             f"ignore= in the API) or map it (--map LANDMARK={point}; names= "
+                             "in the API)", source=source, field=labels[cx])
         if canon in chosen:
             raise InputError(f"columns for '{chosen[canon][2]}' and '{point}' both give "
                              f"landmark '{canon}'", source=source, field=labels[cx])
@@ -155,20 +175,47 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         cx, cy, _ = chosen[name]
         xy[:, k, 0] = sx * data[:, cx]
         xy[:, k, 1] = sy * data[:, cy]
+    filled = ()
     if min_likelihood is not None:
         if likelihood is None:
             raise InputError("this file has no likelihood columns", source=source,
                              field="min_likelihood")
-        for name in order:
-            col = likelihood.get(chosen[name][2])
-            if col is not None:
-                low = np.flatnonzero(data[:, col] < min_likelihood)
-                if low.size:
-                    raise InputError(f"likelihood {data[low[0], col]:.3g} < {min_likelihood} "
-                                     f"in {low.size} frame(s)", source=source,
-                                     field=labels[col], row=int(low[0]) + 1,
-                                     value=float(data[low[0], col]))
-    return Landmarks(t, tuple(order), xy, unit=unit or meta.get("unit", "px"), source=source)
+        filled = _fill_unlikely(xy, data, t, order, chosen, likelihood, labels, min_likelihood,
+                                max_gap_frames, source)
+    return Landmarks(t, tuple(order), xy, unit=unit or meta.get("unit", "px"), source=source,
+                     filled=filled)
+
+
+def _fill_unlikely(xy, data, t, order, chosen, likelihood, labels, min_likelihood: float,
+                   max_gap_frames: int, source: str) -> tuple[tuple[str, int], ...]:
+    """Replace, in place, points below ``min_likelihood`` by linear interpolation in time over
+    interior gaps of at most ``max_gap_frames``; returns (landmark, frames filled) pairs."""
+    filled = []
+    n = t.size
+    for k, name in enumerate(order):
+        col = likelihood.get(chosen[name][2])
+        if col is None:
+            continue
+        bad = data[:, col] < min_likelihood
+        if not bad.any():
+            continue
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(int), [0]])))
+        for start, stop in zip(edges[::2], edges[1::2], strict=True):
+            length = stop - start
+            if start == 0 or stop == n or length > max_gap_frames:
+                why = ("touches the first or last frame (nothing to interpolate from)"
+                       if start == 0 or stop == n else f"is longer than {max_gap_frames} frames")
+                raise InputError(
+                    f"likelihood below {min_likelihood} in frames {start + 1}..{stop} "
+                    f"({length} frame(s), lowest {data[start:stop, col].min():.3g}); the gap "
+                    f"{why}: lower --min-likelihood, raise --max-gap-frames or trim the clip",
+                    source=source, field=labels[col], row=int(start) + 1,
+                    value=float(data[start, col]))
+        good = ~bad
+        for axis in (0, 1):
+            xy[bad, k, axis] = np.interp(t[bad], t[good], xy[good, k, axis])
+        filled.append((name, int(bad.sum())))
+    return tuple(filled)
 
 
 def _landmark_layout(lines, start, source, have_names: bool, camera: int):

@@ -26,6 +26,9 @@ __all__ = [
     "LandmarkAngles",
     "Landmarks",
     "SegmentLengthReport",
+    "TOE_OFF_RULE",
+    "ToeOff",
+    "detect_toe_off",
     "landmarks_to_angles",
     "segment_lengths",
 ]
@@ -61,6 +64,8 @@ class Landmarks:
             direction the bird faces (forward) and y up.
         unit: length unit of ``xy`` (e.g. "px" or "m"); lengths are reported in it.
         source: where the points came from (a file name), used in error messages.
+        filled: (landmark, number of frames) pairs: points the reader refilled by
+            interpolation (low DeepLabCut likelihood); empty when none were.
     """
 
     t: np.ndarray
@@ -68,6 +73,7 @@ class Landmarks:
     xy: np.ndarray
     unit: str = "px"
     source: str | None = None
+    filled: tuple[tuple[str, int], ...] = ()
 
     def __post_init__(self):
         t = _frozen_array(self.t, "t", 1)
@@ -208,8 +214,12 @@ def landmarks_to_angles(landmarks: Landmarks, *, max_length_variation: float = 0
     """
     missing = [n for n in LANDMARK_NAMES if n not in landmarks.names]
     if missing:
-        raise InputError(f"missing landmarks {missing}; angles need all of "
-                         f"{list(LANDMARK_NAMES)}", source=landmarks.source, field=missing[0])
+        raise InputError(f"missing landmark(s) {', '.join(missing)}; angles need all of "
+                         f"{', '.join(LANDMARK_NAMES)} and the file gives "
+                         f"{', '.join(landmarks.names) or 'none'}. If the file calls "
+                         f"'{missing[0]}' something else, map it (--map {missing[0]}=NAME; "
+                         "names= in the API); ignore body parts the model does not use "
+                         "(--ignore NAME)", source=landmarks.source, field=missing[0])
     report = segment_lengths(landmarks, threshold=max_length_variation)
     phi = {}
     for seg, (a, b) in SEGMENT_ENDPOINTS.items():
@@ -220,3 +230,73 @@ def landmarks_to_angles(landmarks: Landmarks, *, max_length_variation: float = 0
     check_limits(q, LEG_JOINTS, limits, source=landmarks.source)
     return LandmarkAngles(landmarks.t, np.column_stack([phi[s] for s in ABSOLUTE_SEGMENTS]), q,
                           report)
+
+
+TOE_OFF_RULE = (
+    "toe-off = the last frame before the toes leave their stance position for good: d(t) is "
+    "the larger of the two toe tips' (toe_rear, toe_front) distances from their stance "
+    "positions (medians over the first 10 % of frames, at least 5); s = the largest d in "
+    "those frames (the digitising scatter); the toes have left once d > max(3 s, 5 % of the "
+    "foot length) in every later frame; toe-off is the last frame before that with d <= s")
+"""The toe-off detection rule of :func:`detect_toe_off`, as written into output files."""
+
+
+@dataclass(frozen=True)
+class ToeOff:
+    """A toe-off time detected from the foot landmarks (:data:`TOE_OFF_RULE`).
+
+    Attributes:
+        time_s: toe-off time [s] (a frame time).
+        row: its 1-based frame row.
+        scatter: s, the largest toe displacement while standing [``unit``].
+        threshold: the lift threshold max(3 s, 5 % of the foot length) [``unit``].
+        lift_row: first row of the final stretch above the threshold.
+        unit: length unit.
+        rule: the rule, in words.
+    """
+
+    time_s: float
+    row: int
+    scatter: float
+    threshold: float
+    lift_row: int
+    unit: str
+    rule: str = TOE_OFF_RULE
+
+
+def detect_toe_off(landmarks: Landmarks) -> ToeOff:
+    """Toe-off time from the toe-tip landmarks by :data:`TOE_OFF_RULE`.
+
+    Raises :class:`InputError` (suggesting ``--toe-off-time``) when the toes do not leave
+    their stance position for good within the record, or leave within the stance window.
+    """
+    for name in ("toe_rear", "toe_front"):
+        if name not in landmarks.names:
+            raise InputError("toe-off detection needs the toe_rear and toe_front landmarks; "
+                             "give the time instead (--toe-off-time S)",
+                             source=landmarks.source, field=name)
+    n = landmarks.t.size
+    window = max(5, int(math.ceil(0.1 * n)))
+    if n < 2 * window:
+        raise InputError(f"{n} frames are too few to detect toe-off; give --toe-off-time S",
+                         source=landmarks.source, field="toe_off_time_s")
+    rear, front = landmarks.point("toe_rear"), landmarks.point("toe_front")
+    d = np.maximum(*(np.linalg.norm(p - np.median(p[:window], axis=0), axis=1)
+                     for p in (rear, front)))
+    scatter = float(d[:window].max())
+    foot = float(np.median(np.linalg.norm(front - rear, axis=1)[:window]))
+    threshold = max(3 * scatter, 0.05 * foot)
+    below = np.flatnonzero(d <= threshold)
+    lift = int(below[-1]) + 1 if below.size else 0
+    if lift >= n:
+        raise InputError(f"the toes never leave their stance position for good (the larger toe "
+                         f"displacement ends at {d[-1]:.3g} {landmarks.unit}, threshold "
+                         f"{threshold:.3g}); give the toe-off time (--toe-off-time S)",
+                         source=landmarks.source, field="toe_off_time_s")
+    still = np.flatnonzero(d[:lift] <= scatter)
+    k = int(still[-1]) if still.size else -1
+    if k < window:
+        raise InputError(f"the toes leave their stance position within the first {window} "
+                         "frames, the window that defines it; give the toe-off time "
+                         "(--toe-off-time S)", source=landmarks.source, field="toe_off_time_s")
+    return ToeOff(float(landmarks.t[k]), k + 1, scatter, threshold, lift + 1, landmarks.unit)
