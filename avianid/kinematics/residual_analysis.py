@@ -9,7 +9,9 @@ RMS).  The cut-off is where the residual curve comes down to a: below it the res
 contains signal, above it more noise passes than signal is kept (Winter, Biomechanics and
 Motor Control of Human Movement, 4th ed. 2009, sec. 3.4.4.3).
 
-The method assumes white (frame-to-frame independent) noise on a signal whose content lies
+On a synthetic test (3-7 Hz content, white noise, 500 Hz) the cut-off came out at 0.6-0.95
+times the one that would have been best in hindsight: the method errs towards smoothing
+too much.  It assumes white (frame-to-frame independent) noise on a signal whose content lies
 well below the fitted band.  Correlated noise (drift, a wobbling marker) makes the residual
 line flat at the high end and the intercept too small, so the chosen cut-off is far too high
 (tests/test_residual_analysis.py shows such a failure); check the result on a plot of
