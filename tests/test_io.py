@@ -389,7 +389,7 @@ def test_landmark_file_errors(tmp_path):
         (text(header, short), header[-1], 3, "field"),  # the first missing column
         (text(header, dup), "frame", 5, "increase"),
         (text(header[:-1], [r[:-1] for r in rows]), header[-2], None, "no y column"),
-        (text(header[:-2] + ["beak_x", "beak_y"], rows), "beak_x", None, "unknown landmark"),
+        (text(header[:-2] + ["beak_x", "beak_y"], rows), "beak_x", None, "not a landmark.*--ignore beak"),
     ]
     for i, (content, field, row, message) in enumerate(cases):
         path = write(tmp_path, content, f"lm{i}.csv")

@@ -259,7 +259,7 @@ def test_landmark_errors():
         Landmarks(t, LANDMARK_NAMES[:-1] + ("beak",), xy)
     with pytest.raises(InputError, match="shape"):
         Landmarks(t[:9], LANDMARK_NAMES, xy)  # mismatched rows
-    with pytest.raises(InputError, match="missing landmarks"):
+    with pytest.raises(InputError, match=r"missing landmark\(s\) back_front.*--map back_front="):
         landmarks_to_angles(Landmarks(t, LANDMARK_NAMES[:-1], xy[:, :-1]))
     q_bad = q.copy()
     q_bad[6, 2] = -0.3  # knee hyper-extended in frame 7
