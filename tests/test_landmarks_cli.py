@@ -230,3 +230,16 @@ def test_reader_keeps_measured_angles_and_the_cutoff(tmp_path):
                                   + rows) + "\n")
         read_kinematics(path)
     assert math.isfinite(kf.metadata.cutoff_hz)
+
+
+def test_short_clip_without_out_reports_instead_of_failing(tmp_path):
+    t, _, _, pts = dove_points()
+    n = 12  # too few frames for residual analysis (20)
+    dlc = write_dlc(tmp_path / "d.csv", t[:n], {k: p[:n] for k, p in pts.items()})
+    r = run_cli("landmarks", str(dlc), "--fps", "500", "--ignore", "beak")
+    assert r.returncode == 0, r.stderr
+    assert "cut-off not found" in r.stdout and "at least 20" in r.stdout
+    r = run_cli("landmarks", str(dlc), "--fps", "500", "--ignore", "beak", "--toe-off-time", "0.01",
+                "--out", str(tmp_path / "a.csv"))
+    assert r.returncode != 0 and "--cutoff-hz" in r.stderr
+    assert not (tmp_path / "a.csv").exists()

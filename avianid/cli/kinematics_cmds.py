@@ -74,8 +74,10 @@ def _cmd_landmarks(args) -> int:
         joints = ", ".join(f"{c} {r.channel_cutoff_hz[i]:.3g}" for i, c in enumerate(r.channels))
         print(f"cut-off {conv.cutoff_hz:.4g} Hz by residual analysis (Winter; per joint: "
               f"{joints} Hz; the highest is used)")
-    else:
+    elif conv.cutoff_hz is not None:
         print(f"cut-off {conv.cutoff_hz:.4g} Hz (given)")
+    else:
+        print(f"cut-off not found: {conv.cutoff_error}")
     if conv.toe_off:
         print(f"toe-off {conv.toe_off_time_s:.6g} s (row {conv.toe_off.row}), detected: "
               f"{conv.toe_off.rule}")

@@ -34,7 +34,8 @@ def kinematics_summary(path: str | Path, *, cutoff_hz: float | None = None,
     as an OpenSim ``.mot`` file.
 
     path: the kinematics file (CSV with the avianid metadata header).
-    cutoff_hz: smoothing cut-off for 'sampling: dense' files [Hz]; None: the default.
+    cutoff_hz: smoothing cut-off for 'sampling: dense' files [Hz]; None: the file's
+        ``cutoff_hz``.
     to_mot: where to write the kinematics as ``.mot``; None: not written.
     Joint ranges (``joints``) are in degrees, relative coordinates.
     """
@@ -46,6 +47,7 @@ def kinematics_summary(path: str | Path, *, cutoff_hz: float | None = None,
         "file": str(path), "species": md.species, "convention": md.convention,
         "provenance": md.provenance, "source": md.source, "sampling": md.sampling,
         "angle_unit": md.angle_unit, "toe_off_time_s": md.toe_off_time_s,
+        "cutoff_hz": cutoff_hz if cutoff_hz is not None else md.cutoff_hz,
         "rows": int(kf.t.size), "t_start_s": float(kf.t[0]), "t_end_s": float(kf.t[-1]),
         "joints": {n: {"min_deg": float(np.degrees(q[:, i].min())),
                        "max_deg": float(np.degrees(q[:, i].max()))}
@@ -64,7 +66,8 @@ class LandmarkConversion:
     Attributes:
         landmarks: the landmarks as read (x forward, y up; C3D: projected, metres).
         angles: absolute segment angles and relative joint coordinates, per frame.
-        cutoff_hz: the smoothing cut-off written into the output [Hz].
+        cutoff_hz: the smoothing cut-off written into the output [Hz] (None: residual
+            analysis found none and no output was asked for; ``cutoff_error`` says why).
         residual: the residual analysis that chose it (None when the cut-off was given).
         toe_off_time_s: the toe-off time written into the output [s] (None: not found and
             no output asked for; ``toe_off_error`` says why).
@@ -84,6 +87,7 @@ class LandmarkConversion:
     metadata: KinematicsMetadata
     out: str | None = None
     toe_off_error: str | None = None
+    cutoff_error: str | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready summary."""
@@ -92,7 +96,9 @@ class LandmarkConversion:
             "file": lm.source, "frames": int(lm.t.size), "frame_rate_hz": _rate(lm.t),
             "unit": lm.unit, "filled_frames": dict(lm.filled),
             "cutoff_hz": self.cutoff_hz,
-            "cutoff_method": "residual analysis (Winter)" if self.residual else "given",
+            "cutoff_method": ("residual analysis (Winter)" if self.residual else
+                              "given" if self.cutoff_hz is not None else "not found"),
+            "cutoff_error": self.cutoff_error,
             "residual_analysis": self.residual.to_dict() if self.residual else None,
             "toe_off_time_s": self.toe_off_time_s,
             "toe_off_method": ("detected" if self.toe_off else
@@ -159,20 +165,25 @@ def convert_landmarks(path: str | Path, *, fps: float | None = None, facing: str
         joint's cut-off is taken).
     toe_off_time_s: the toe-off time [s]; None: detected from the toe landmarks
         (:data:`avianid.kinematics.landmarks.TOE_OFF_RULE`); failure is an error when
-        ``out`` is given.
+        ``out`` is given (as is a residual analysis that finds no cut-off).
     sagittal_axes: C3D only: "forward,up" lab axes (e.g. "x,z") or "fit" (the default).
     """
     lm, projection = _read(path, fps=fps, facing=facing, y_axis=y_axis, names=names,
                            ignore=ignore, min_likelihood=min_likelihood,
                            max_gap_frames=max_gap_frames, sagittal_axes=sagittal_axes)
     ang = landmarks_to_angles(lm, max_length_variation=max_length_variation)
-    residual = None
+    residual, cutoff_error = None, None
     if isinstance(cutoff_hz, str):
         if cutoff_hz.strip().lower() != "auto":
             raise InputError("must be 'auto' or a frequency [Hz]", field="--cutoff-hz",
                              value=cutoff_hz)
-        residual = residual_analysis(ang.t, ang.q, ang.joint_names, source=str(path))
-        cutoff = residual.cutoff_hz
+        try:
+            residual = residual_analysis(ang.t, ang.q, ang.joint_names, source=str(path))
+            cutoff = residual.cutoff_hz
+        except InputError as err:
+            if out:
+                raise
+            cutoff, cutoff_error = None, str(err)
     else:
         cutoff = float(cutoff_hz)
         nyquist = 0.5 * _rate(lm.t)
@@ -202,7 +213,7 @@ def convert_landmarks(path: str | Path, *, fps: float | None = None, facing: str
             source=str(out))
         _write_whole(out, kf)
     return LandmarkConversion(lm, ang, cutoff, residual, toe_off_time_s, toe_off, projection, md,
-                              str(out) if out else None, toe_error)
+                              str(out) if out else None, toe_error, cutoff_error)
 
 
 def _metadata(path, lm, species, cutoff, residual, toe_off_time_s, toe_off, projection):
@@ -214,7 +225,8 @@ def _metadata(path, lm, species, cutoff, residual, toe_off_time_s, toe_off, proj
                       f"{residual.fit_band_hz[0]:.4g}-{residual.fit_band_hz[1]:.4g} Hz; per "
                       f"joint {per_joint}; the highest is used"))
     else:
-        extra.append(("x_cutoff_method", "given (--cutoff-hz)"))
+        extra.append(("x_cutoff_method", "given (--cutoff-hz)" if cutoff is not None else
+                      "not found"))
     if toe_off:
         extra.append(("x_toe_off_method", f"detected at row {toe_off.row}: {toe_off.rule}"))
     elif toe_off_time_s is not None:
