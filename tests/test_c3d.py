@@ -102,6 +102,11 @@ def test_given_axes(tmp_path):
     assert np.abs(np.degrees(landmarks_to_angles(lm_fit).q - want.q)).max() < 1e-3
     with pytest.raises(InputError, match="axes"):
         read_c3d_landmarks(path, sagittal_axes="x,w", ignore=["head"])
+    # the bird facing -x: "-x,z" mirrors forward, and the angles follow the bird
+    mirrored = xyz * np.array([-1.0, 1.0, 1.0])
+    path = write_c3d(tmp_path / "mirrored.c3d", t, mirrored, LABELS)
+    lm, _ = read_c3d_landmarks(path, sagittal_axes="-x, z", ignore=["head"])
+    assert np.abs(np.degrees(landmarks_to_angles(lm).q - want.q)).max() < 1e-3
 
 
 def test_cli_reads_c3d(tmp_path):

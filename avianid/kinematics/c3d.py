@@ -74,7 +74,7 @@ def _import_ezc3d():
 
 def _parse_axes(text: str, source: str) -> tuple[str, np.ndarray | None, np.ndarray | None]:
     """("axes", forward, up) or ("fit", lab vertical, None) from a --sagittal-axes value."""
-    spec = _norm(text)
+    spec = "".join(str(text).lower().split())
 
     def axis(s: str) -> np.ndarray:
         s = s.strip()
