@@ -151,6 +151,9 @@ def test_c3d_errors_name_file_and_marker(tmp_path):
     with pytest.raises(InputError, match="--ignore head") as err:
         read_c3d_landmarks(path)
     assert err.value.field == "head"
+    with pytest.raises(InputError, match="no marker 'KNEE_R'") as err:
+        read_c3d_landmarks(path, names={"KNEE_R": "knee"}, ignore=["head"])
+    assert err.value.source == str(path)
 
     gap = xyz.copy()
     gap[30:33, LABELS.index("hip")] = np.nan

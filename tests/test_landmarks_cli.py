@@ -166,6 +166,8 @@ def test_extra_and_missing_landmarks_name_the_fix(tmp_path):
     assert r.returncode == 0, r.stderr
     r = run_cli("landmarks", str(dlc), "--fps", "500", "--ignore", "beak", "--map", "hipp=Hip joint")
     assert r.returncode != 0 and "'hipp' is not a landmark" in r.stderr
+    r = run_cli("landmarks", str(dlc), "--fps", "500", "--ignore", "beak", "--map", "hip=Hip")
+    assert r.returncode != 0 and "no body part 'Hip'" in r.stderr and "Hip joint" in r.stderr
     r = run_cli("landmarks", str(dlc), "--fps", "500", "--ignore", "beak", "--map", "hip")
     assert r.returncode != 0 and "MODEL=LANDMARK" in r.stderr
 

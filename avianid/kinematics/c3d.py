@@ -162,6 +162,11 @@ def read_c3d_landmarks(path: str | Path, *, sagittal_axes: str = "fit",
         if _norm(target) not in alias:
             raise InputError(f"--map {target}={label}: '{target}' is not a landmark; valid: "
                              f"{', '.join(LANDMARK_NAMES)}", source=source, field=label)
+    present = {_norm(lab) for lab in labels}
+    for label, target in (names or {}).items():
+        if _norm(label) not in present:
+            raise InputError(f"--map {target}={label}: the file has no marker '{label}'; it has "
+                             f"{', '.join(labels)}", source=source, field=label)
     ignored = {_norm(n) for n in ignore}
     chosen: dict[str, int] = {}
     unknown = []

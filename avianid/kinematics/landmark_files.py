@@ -133,6 +133,11 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         raise InputError("must be 'right' or 'left'", source=source, field="facing",
                          value=facing)
 
+    present = {_norm(p) for p in point_cols}
+    for point, target in (names or {}).items():
+        if _norm(point) not in present:
+            raise InputError(f"--map {target}={point}: the file has no body part '{point}'; it "
+                             f"has {', '.join(point_cols)}", source=source, field=point)
     # map point names -> landmark names
     chosen: dict[str, tuple[int, int, str]] = {}
     for point, (cx, cy) in point_cols.items():
