@@ -1,11 +1,13 @@
 """The replays and REPORT.html as a new user sees them: headless Chromium screenshots,
 read by colour (avianid.viz.palette keeps the bird's hues apart from every overlay's).
 
-Each bundled replay (the perch dove, the guinea fowl on soft and firm ground) and a
-pigeon-like test species: the bird fills a good part of the frame without touching its
-edges, the leg colour shows inside the translucent body, every arrow lies inside the frame,
-the legend is drawn, and the time readout changes with the frame.  ``AVIANID_SCREENSHOT_DIR``
-keeps the screenshots (the README's come from here).
+Each bundled replay (the perch dove, the guinea fowl on soft, firm and hard ground) and a
+pigeon-like test species, halfway through the animation (in the stance the view is framed
+on): the bird's pixels (body and legs; the grey wing bones may reach past the view) fill at
+least 10 % of the frame without touching its edges, the leg colour shows inside the
+translucent body, every arrow lies inside the frame, the legend is drawn, and the time
+readout changes with the frame.  ``AVIANID_SCREENSHOT_DIR`` keeps the screenshots (the
+README's come from here).
 """
 
 from __future__ import annotations
@@ -70,6 +72,13 @@ def masks(rgb):
     menu = np.zeros(rgb.shape[:2], bool)
     menu[MENU] = True
     legend = np.all(np.abs(rgb - COLOURS["legend_background"]) < 0.02, axis=-1)
+    # the legend is the largest region of its background colour (a blended overlay edge
+    # may match that colour in a few stray pixels)
+    from scipy import ndimage
+
+    labels, n = ndimage.label(legend)
+    if n:
+        legend = labels == 1 + int(np.argmax(ndimage.sum(legend, labels, range(1, n + 1))))
     lrows, lcols = np.nonzero(legend)
     legend_box = np.zeros_like(menu)
     if lrows.size:
@@ -96,9 +105,8 @@ def check_replay_screenshot(rgb):
     frame = rgb.shape[0] * rgb.shape[1]
     box_fraction = (r1 - r0 + 1) * (c1 - c0 + 1) / frame
     silhouette = bird.sum() / frame
-    # the bird fills a good part of the frame ...
-    assert box_fraction >= 0.10, box_fraction
-    assert silhouette >= 0.03, silhouette
+    # the bird's pixels (body and legs) fill at least 10 % of the frame ...
+    assert silhouette >= 0.10, silhouette
     # ... and does not touch its edges
     assert r0 > 2 and c0 > 2 and r1 < rgb.shape[0] - 3 and c1 < rgb.shape[1] - 3, (r0, r1, c0, c1)
     # the leg colour inside the body's outline: leg pixels with body pixels on both sides
@@ -133,7 +141,7 @@ def bundled_replays():
     from avianid.jobs.result_dir import job_replay
 
     reps = {"perch": job_replay(perch_job(PerchOptions(compare_without_wings=False)))}
-    for k in ("soft", "firm"):
+    for k in ("soft", "firm", "hard"):
         reps[f"ground_{k}"] = job_replay(ground_job(GroundOptions(stiffness=k)))
     return reps
 
@@ -161,7 +169,7 @@ def _shot_dir(tmp_path) -> Path:
     return Path(d) if d else tmp_path
 
 
-@pytest.mark.parametrize("name", ["perch", "ground_soft", "ground_firm"])
+@pytest.mark.parametrize("name", ["perch", "ground_soft", "ground_firm", "ground_hard"])
 def test_bundled_replay_screenshot(bundled_replays, name, tmp_path):
     page = write_static_html(bundled_replays[name], tmp_path / f"{name}.html",
                              ReplayStyle(max_frames=80))

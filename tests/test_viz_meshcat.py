@@ -471,12 +471,13 @@ def _chromium() -> str | None:
 
 
 def _body_pixels(rgb: np.ndarray) -> int:
-    """Pixels with the body's hue (any shading: colour ratios to blue within 0.08)."""
-    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
-    bb = np.maximum(b, 1e-3)
-    want = BODY_RGB / BODY_RGB[2]
-    return int(np.sum((b > 0.25) & (np.abs(r / bb - want[0]) < 0.08)
-                      & (np.abs(g / bb - want[1]) < 0.08)))
+    """Pixels with the body's hue (any shading, blended with the white page: the body is
+    translucent), and saturated enough not to be the grey wing bones."""
+    from matplotlib.colors import rgb_to_hsv
+
+    h, s, v = np.moveaxis(rgb_to_hsv(np.clip(rgb, 0, 1)), -1, 0)
+    want = rgb_to_hsv(np.array(BODY_RGB))[0]
+    return int(np.sum((np.abs(h - want) < 0.06) & (s > 0.12) & (v > 0.3)))
 
 
 @pytest.mark.browser
@@ -622,7 +623,7 @@ def test_live_server_listens_on_loopback_only_and_stops(perch_case):
 
 
 def test_arrows_follow_the_stated_rule_and_carry_the_clamp_mark(dove, perch_case):
-    """One body weight (and g) = L_max/5 long, clamped at 0.6 L_max with a cross bar."""
+    """One body weight (and g) = L_max/6 long, clamped at 0.4 L_max with a cross bar."""
     _, reactions, rep = perch_case
     scene, summary = _scene(rep, ReplayStyle(max_frames=30))
     L = dove.morphology.leg_length_max_m
@@ -632,12 +633,12 @@ def test_arrows_follow_the_stated_rule_and_carry_the_clamp_mark(dove, perch_case
     n_clamped = 0
     for k, i in enumerate(summary["frames"]):
         force = reactions.force_world[i]
-        want = np.linalg.norm(force) / weight * L / 5
-        clamped = want > 0.6 * L
+        want = np.linalg.norm(force) / weight * L / 6
+        clamped = want > 0.4 * L
         n_clamped += clamped
         tip = scene.world(f"{P}/reaction/head", k) @ head_tip
         start = scene.world(f"{P}/reaction", k)[:2, 3]
-        assert np.linalg.norm(tip[:2] - start) == pytest.approx(min(want, 0.6 * L), rel=1e-8)
+        assert np.linalg.norm(tip[:2] - start) == pytest.approx(min(want, 0.4 * L), rel=1e-8)
         assert scene.visible(f"{P}/reaction/clamp", k) == bool(clamped)
     assert 0 < n_clamped < len(summary["frames"])
     style = ReplayStyle(max_frames=30, arrow_clamp_m=0.1 * L)  # force clamping everywhere

@@ -211,7 +211,9 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     info = {"job": "perch", "species": bird.morphology.name, "kinematics": str(trial.path),
             "reconstructed": trial.reconstructed, "wings": opts.wings,
             "aero": aero is not None, "model_options": opts.to_dict(),
-            "allow_implausible": bird.morphology.allow_implausible, **s}
+            "allow_implausible": bird.morphology.allow_implausible,
+            # the kinematics file's perch_diameter_m; None: the replay draws its default
+            "perch_diameter_m": trial.file.metadata.perch_diameter_m, **s}
     if no_wings is not None:
         sn = no_wings.summary
         info["without_wings"] = sn

@@ -35,6 +35,9 @@ from ..model.bird import BirdModel
 _COM_MATCH_REL = 1e-6
 SUPPORTS = ("ground", "perch")
 """What a replayed bird stands on."""
+DEFAULT_PERCH_DIAMETER_M = 0.012
+"""Perch diameter drawn when the trial does not give ``perch_diameter_m`` [m] (a 12 mm
+dowel, the size of a small bird's perch)."""
 
 
 def _array(value, field: str, shape: tuple, *, allow_nan: bool) -> np.ndarray:
@@ -72,7 +75,8 @@ class ReplayData:
     label: a title for viewers (the HTML page title).
     support: what the bird stands on, ``"ground"`` (a ground plane is drawn) or
         ``"perch"`` (a perch cylinder whose top is the ground line under the contact).
-    perch_diameter_m: the perch's diameter [m]; None: the viewer's stated default.
+    perch_diameter_m: the perch's diameter [m]; None: :data:`DEFAULT_PERCH_DIAMETER_M`
+        (the legend says so).
     toe_off_time_s: T of the time readout's t/T [s]; None: the last time ``t[-1]``.
     """
 
@@ -247,13 +251,15 @@ def replay_from_reactions(bird: BirdModel, trajectory, reactions, windows=None, 
 
 
 def replay_from_simulation(bird: BirdModel, result, windows=None, *,
-                           label: str = "avianid replay") -> ReplayData:
+                           label: str = "avianid replay",
+                           toe_off_time_s: float | None = None) -> ReplayData:
     """A replay of a ground simulation (:class:`avianid.simulate.SimulationResult`).
 
     ``bird``: the simulated ground model.  ``windows``: per-sample
     :class:`avianid.stability.StabilityWindows` (default
     :func:`avianid.jobs.ground.simulation_windows`: the loaded toes' window).  Per-toe ground
-    forces are drawn at the toes; nothing for a toe carrying no load.
+    forces are drawn at the toes; nothing for a toe carrying no load.  ``toe_off_time_s``:
+    the T of the viewer's t/T (the experimental toe-off time; None: the last time).
     """
     from .ground import simulation_windows
 
@@ -274,7 +280,8 @@ def replay_from_simulation(bird: BirdModel, result, windows=None, *,
         window_zero_torque_rad=np.column_stack([windows.zero_torque_rear_edge_rad,
                                                 windows.zero_torque_front_edge_rad]),
         window_torque_rad=np.column_stack([windows.rear_edge_rad, windows.front_edge_rad]),
-        contact_points_world=result.contact_position, contact_forces_world=f, label=label)
+        contact_points_world=result.contact_position, contact_forces_world=f, label=label,
+        toe_off_time_s=toe_off_time_s)
 
 
 _PAIRS = (("com_world", "com"), ("acceleration_world", "net_acc"), ("cop_world", "cop"),

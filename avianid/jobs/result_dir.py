@@ -62,10 +62,13 @@ def job_replay(job: PerchJob | GroundJob) -> ReplayData:
 
     job: a :class:`avianid.jobs.perch.PerchJob` or :class:`avianid.jobs.ground.GroundJob`.
     """
-    r = job.result
+    r, info = job.result, job.info
     if isinstance(job, PerchJob):
-        return replay_from_reactions(r.bird, r.trajectory, r.reactions, label=_label(job.info))
-    return replay_from_simulation(r.bird, r.simulation, label=_label(job.info))
+        return replay_from_reactions(r.bird, r.trajectory, r.reactions, label=_label(info),
+                                     perch_diameter_m=info.get("perch_diameter_m"),
+                                     toe_off_time_s=info["toe_off_time_s"])
+    return replay_from_simulation(r.bird, r.simulation, label=_label(info),
+                                  toe_off_time_s=info["experimental_toe_off_time_s"])
 
 
 def job_columns(job: PerchJob | GroundJob) -> dict[str, np.ndarray]:

@@ -37,6 +37,7 @@ time_s,toe,ankle,knee,hip
 | `angle_unit` | no | `deg` (default) or `rad` |
 | `sampling` | no | `knots` (default; sparse, interpolated exactly) or `dense` (noisy, smoothed) |
 | `toe_off_time_s` | no | time [s] the toes lose contact, within the time span |
+| `perch_diameter_m` | no | diameter [m] of the perch (perch trials; positive; the replay's default 0.012) |
 | `notes` | no | free text |
 | `target_<name>` | no | a validation target, kept as text (e.g. `target_peak_fy_over_mg: 2`) |
 | `x_<name>` | no | any other user key, kept verbatim |
@@ -161,7 +162,7 @@ SEGMENT_ALIASES: dict[str, tuple[str, ...]] = {
 
 
 _META_REQUIRED = ("species", "convention", "provenance", "source")
-_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes")
+_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes", "perch_diameter_m")
 
 
 def _columns_for(convention: str):
@@ -185,6 +186,8 @@ class KinematicsMetadata:
     notes: str = ""
     extra: tuple[tuple[str, str], ...] = ()
     """``target_*`` and ``x_*`` keys, in file order, values as text."""
+    perch_diameter_m: float | None = None
+    """The perch's diameter [m] (perch trials); None: not given."""
 
     def __post_init__(self):
         _check_metadata(self, "metadata")
@@ -208,6 +211,10 @@ def _check_metadata(md, source: str) -> None:
     if md.toe_off_time_s is not None and not math.isfinite(md.toe_off_time_s):
         raise InputError("must be a finite time [s]", source=source, field="toe_off_time_s",
                          value=md.toe_off_time_s)
+    d = getattr(md, "perch_diameter_m", None)
+    if d is not None and not (math.isfinite(d) and d > 0):
+        raise InputError("must be a positive, finite diameter [m], e.g. 0.012 for a 12 mm "
+                         "perch", source=source, field="perch_diameter_m", value=d)
     for key, _ in md.extra:
         if not (key.startswith("target_") or key.startswith("x_")):
             raise InputError("extra keys must start with 'target_' or 'x_'", source=source,
@@ -433,6 +440,10 @@ def read_kinematics(path: str | Path, *, convention: str | None = None,
         line = raw["toe_off_time_s"][1]
         meta["toe_off_time_s"] = _parse_float(str(meta["toe_off_time_s"]), source,
                                               "toe_off_time_s", None, line)
+    if "perch_diameter_m" in meta:
+        meta["perch_diameter_m"] = _parse_float(str(meta["perch_diameter_m"]), source,
+                                                "perch_diameter_m", None,
+                                                raw["perch_diameter_m"][1])
     for key in ("convention", "angle_unit", "provenance", "sampling"):
         if key in meta:
             meta[key] = str(meta[key]).strip().lower()
@@ -471,6 +482,8 @@ def write_kinematics(path: str | Path, data: KinematicsFile) -> None:
              f"# source: {md.source}", f"# sampling: {md.sampling}"]
     if md.toe_off_time_s is not None:
         lines.append(f"# toe_off_time_s: {_fmt(md.toe_off_time_s)}")
+    if md.perch_diameter_m is not None:
+        lines.append(f"# perch_diameter_m: {_fmt(md.perch_diameter_m)}")
     if md.notes:
         lines.append(f"# notes: {md.notes}")
     lines += [f"# {k}: {v}" for k, v in md.extra]

@@ -60,13 +60,8 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
         html = stage / "replays"
         html.mkdir()
         style = ReplayStyle(max_frames=max_frames)
-        rel([write_static_html(replay_from_reactions(rw.bird, rw.trajectory, rw.reactions,
-                                                     label="diamond dove perch take-off"),
-                               html / "perch_diamond_dove.html", style)])
-        for k in ("soft", "firm"):
-            rel([write_static_html(replay_from_simulation(runs[k].bird, runs[k].simulation,
-                                                          label=f"guinea fowl, {k} ground"),
-                                   html / f"ground_guinea_fowl_{k}.html", style)])
+        for name, replay in reproduction_replays(rep).items():
+            rel([write_static_html(replay, html / f"{name}.html", style)])
         rep.timings_s["figures, tables and replays"] = time.perf_counter() - t0 - sum(
             rep.timings_s.values())
         rows = [dict(r.__dict__) for r in rep.rows]
@@ -79,4 +74,19 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
     return rep
 
 
-__all__ = ["write_reproduction"]
+def reproduction_replays(rep: Reproduction) -> dict:
+    """The replays ``avianid reproduce`` writes (file stem -> ReplayData): the perch dove
+    and the guinea fowl on soft and firm ground, each with its trial's toe-off time as the
+    T of t/T (not the last simulated time)."""
+    rw, _ = rep.results["perch"]
+    _, runs, T = rep.results["ground"]
+    out = {"perch_diamond_dove": replay_from_reactions(
+        rw.bird, rw.trajectory, rw.reactions, label="diamond dove perch take-off",
+        toe_off_time_s=rw.reactions.toe_off_time_s)}
+    for k in ("soft", "firm"):
+        out[f"ground_guinea_fowl_{k}"] = replay_from_simulation(
+            runs[k].bird, runs[k].simulation, label=f"guinea fowl, {k} ground", toe_off_time_s=T)
+    return out
+
+
+__all__ = ["reproduction_replays", "write_reproduction"]

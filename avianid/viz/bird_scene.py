@@ -34,8 +34,9 @@ def bird_shapes(replay, frames: np.ndarray, root: str, ghost_rgb=None, ghost_opa
 
     Returns (shapes, nodes, points, span_z): shapes are (path, meshcat object, 4x4
     placement in the joint's node, extent [m], joint id); nodes the animated joint poses;
-    points (k, 2) the world extent of every shape but the wing bones on every frame (the
-    view is framed on the body and legs; a wing beat may reach past it);
+    points (F, k, 2) the world extent of every shape but the wing bones on each frame
+    (the body's outline, the capsules' padded ends, the spheres' bounding squares; the
+    view is framed on the body and legs, a wing beat may reach past it);
     span_z [m] the depth of the bird.  ``ghost_rgb``: draw every shape in this colour with
     ``ghost_opacity`` (a compared result) instead of the bird's colours.
     """
@@ -105,7 +106,7 @@ def bird_shapes(replay, frames: np.ndarray, root: str, ghost_rgb=None, ghost_opa
             nodes.append(Node(path=f"{root}/bird/{model.names[j]}", position=pose[:, :3, 3],
                               quaternion=quat))
     ellipse = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
-    for path, _obj, placement, extent, j in shapes:
+    for path, obj, placement, extent, j in shapes:
         if _is_wing(path.rsplit("/", 1)[-1]):
             continue
         if path == body_path:  # the spheroid's outline, not its bounding square
@@ -113,13 +114,19 @@ def bird_shapes(replay, frames: np.ndarray, root: str, ghost_rgb=None, ghost_opa
             local = np.stack([a * np.cos(ellipse), b * np.sin(ellipse),
                               np.zeros_like(ellipse), np.ones_like(ellipse)])
             world = poses[j] @ (placement @ local)  # (F, 4, 24)
-            points.append(world[:, :2, :].transpose(0, 2, 1).reshape(-1, 2))
+            points.append(world[:, :2, :].transpose(0, 2, 1))
             continue
-        centre = poses[j] @ placement[:, 3]  # (F, 4) shape centre in the world
-        for s in (-extent, extent):
-            points.append(centre[:, :2] + s)
-        span_z = max(span_z, float(np.max(np.abs(centre[:, 2]))) + extent)
-    return shapes, nodes, np.vstack(points), span_z
+        geom = obj.geometry
+        if isinstance(geom, mg.Cylinder):  # a capsule: its two ends, padded by its radius
+            hl, pad = 0.5 * float(geom.height), float(geom.radiusTop)
+            local = np.array([[0.0, -hl, 0.0, 1.0], [0.0, hl, 0.0, 1.0]]).T
+        else:  # a sphere
+            pad, local = extent, np.array([[0.0, 0.0, 0.0, 1.0]]).T
+        centres = poses[j] @ (placement @ local)  # (F, 4, e)
+        for dx, dy in ((-pad, -pad), (-pad, pad), (pad, -pad), (pad, pad)):
+            points.append(centres[:, :2, :].transpose(0, 2, 1) + [dx, dy])
+        span_z = max(span_z, float(np.max(np.abs(centres[:, 2]))) + pad)
+    return shapes, nodes, np.concatenate(points, axis=1), span_z
 
 
 __all__ = ["bird_shapes"]

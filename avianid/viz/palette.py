@@ -9,13 +9,13 @@ near its tip (the clamp mark).
 
 from __future__ import annotations
 
-ARROW_LENGTH_PER_WEIGHT = 0.2
+from ..jobs.replay import DEFAULT_PERCH_DIAMETER_M
+
+ARROW_LENGTH_PER_WEIGHT = 1 / 6
 """Arrow length of one body weight (or of g) [L_max]."""
-ARROW_CLAMP = 0.6
-"""Longest arrow [L_max] (three body weights); longer ones carry the clamp mark."""
-DEFAULT_PERCH_DIAMETER_M = 0.012
-"""Perch diameter drawn when the trial does not give ``perch_diameter_m`` [m] (a 12 mm
-dowel, the size of a small bird's perch)."""
+ARROW_CLAMP = 0.4
+"""Longest arrow [L_max] (2.4 body weights); longer ones carry the clamp mark.  Short
+enough that the arrows above a standing bird leave it a good part of the frame."""
 
 # RGB in [0, 1].  Hues are kept apart so that a screenshot can be read by colour: the
 # bird is blue (body) and orange (legs), nothing else is.
@@ -23,7 +23,7 @@ COLOURS = {
     "body": (0.30, 0.45, 0.85),
     "leg": (0.90, 0.45, 0.05),
     "joint": (0.60, 0.25, 0.02),
-    "wing": (0.40, 0.42, 0.62),
+    "wing": (0.50, 0.50, 0.54),  # grey: a wing beat may leave the framed view
     "reaction": (0.85, 0.05, 0.10),
     "acceleration": (0.0, 0.0, 0.0),
     "com_path": (0.75, 0.10, 0.65),
@@ -47,10 +47,11 @@ GHOST_COLOURS = (
 )
 GHOST_OPACITY = 0.45
 
+_PER_WEIGHT = f"L_max/{1 / ARROW_LENGTH_PER_WEIGHT:g}"
 LEGEND = (
-    ("reaction", "support reaction at the CoP (1 body weight = L_max/5)"),
-    ("acceleration", "net acceleration R/m at the CoM (g = L_max/5)"),
-    ("clamp", "arrow clamped at 0.6 L_max (cross bar)"),
+    ("reaction", f"support reaction at the CoP (1 body weight = {_PER_WEIGHT})"),
+    ("acceleration", f"net acceleration R/m at the CoM (g = {_PER_WEIGHT})"),
+    ("clamp", f"arrow clamped at {ARROW_CLAMP:g} L_max (cross bar)"),
     ("com_path", "CoM trail"),
     ("cop", "centre of pressure (CoP)"),
     ("window_zero_torque", "stability window, zero torque"),
@@ -59,5 +60,14 @@ LEGEND = (
 )
 """(colour name, text) of each legend row; "clamp" is drawn as the clamp mark."""
 
+
+def perch_legend(diameter_m: float | None) -> str:
+    """The perch's legend row: its diameter, and where it comes from."""
+    if diameter_m is None:
+        return (f"perch, {DEFAULT_PERCH_DIAMETER_M * 1e3:g} mm diameter (default; "
+                "kinematics key perch_diameter_m)")
+    return f"perch, {diameter_m * 1e3:.3g} mm diameter (kinematics key perch_diameter_m)"
+
+
 __all__ = ["ARROW_CLAMP", "ARROW_LENGTH_PER_WEIGHT", "BODY_OPACITY", "COLOURS",
-           "DEFAULT_PERCH_DIAMETER_M", "GHOST_COLOURS", "GHOST_OPACITY", "LEGEND"]
+           "DEFAULT_PERCH_DIAMETER_M", "GHOST_COLOURS", "GHOST_OPACITY", "LEGEND", "perch_legend"]

@@ -7,7 +7,7 @@ stands on (a ground plane, or a perch cylinder of the trial's diameter), and per
 CoP (green triangle), the support reaction drawn at the CoP (red arrow) and the net
 acceleration R_P/m at the CoG (black arrow), the torque-shifted (yellow) and zero-torque
 (green) stability windows and the CoM trail (magenta).  Both arrows follow one rule
-(:mod:`avianid.viz.palette`: one body weight, or g, is L_max/5 long; clamped at 0.6 L_max
+(:mod:`avianid.viz.palette`: one body weight, or g, is L_max/6 long; clamped at 0.4 L_max
 with a cross bar).  A legend and a time readout (t, t/T) are drawn into the scene, so the
 live viewer and the static page show them alike.  ``ghosts``: other results drawn in the
 same scene as single-colour translucent birds with their CoM trails, labelled, on one
@@ -51,6 +51,7 @@ from .palette import (
     DEFAULT_PERCH_DIAMETER_M,
     GHOST_COLOURS,
     GHOST_OPACITY,
+    perch_legend,
 )
 from .shapes import (  # noqa: F401  (the kernels are part of this module's interface)
     CYLINDER_Y_TO_Z,
@@ -90,9 +91,9 @@ class ReplayStyle:
     forever (else play once).  speed: playback speed as a fraction of real time (0.1: ten
     times slower than the bird); None: ``fps`` frames per second.
     acceleration_scale_s2: arrow length per unit net acceleration [m per m/s^2]; None:
-    g is drawn L_max/5 long.  force_scale_m_per_n: support-reaction arrow length per
-    newton [m/N]; None: acceleration_scale_s2 / mass (one body weight is L_max/5 long).
-    arrow_clamp_m: longest arrow [m]; None: 0.6 L_max.  size_m: reference size of
+    g is drawn L_max/6 long.  force_scale_m_per_n: support-reaction arrow length per
+    newton [m/N]; None: acceleration_scale_s2 / mass (one body weight is L_max/6 long).
+    arrow_clamp_m: longest arrow [m]; None: 0.4 L_max.  size_m: reference size of
     markers and strips [m]; None: the leg length L_max (or the largest CoM height).
     view_half_height_m: half height of the orthographic view [m]; None: fit the motion.
     """
@@ -147,6 +148,39 @@ def _layout(points: np.ndarray, span_z: float, style: ReplayStyle, top_band: flo
     return _Layout(center=center, half_width=hh * aspect, half_height=hh, depth=depth)
 
 
+_LEGEND_W = 0.34   # legend width [view width]
+_READOUT_W = 0.3   # time readout width [view width]
+_READOUT_H = 0.15  # readout and title height [view half height]
+
+
+def _place_text(pts: np.ndarray, span_z: float, style: ReplayStyle,
+                legend_aspect: float) -> tuple[_Layout, float, bool]:
+    """The view, the legend width [m] and whether the legend sits at the bottom: the time
+    readout goes into the view's top right corner and the legend into its top (else
+    bottom) left corner when nothing is drawn there -- the view slides sideways within
+    its slack to make room, nearest the centre first --, else both go into a band above
+    the motion."""
+    fin = pts[np.all(np.isfinite(pts), axis=1)]
+    layout = _layout(fin, span_z, style)
+    hw, hh = layout.half_width, layout.half_height
+    lw = _LEGEND_W * 2 * hw
+    lh = lw * legend_aspect * 1.1
+    rw, rh = _READOUT_W * 2 * hw * 1.05, _READOUT_H * hh
+    top, bottom = layout.center[1] + hh, layout.center[1] - hh
+    slack = max(hw - 0.5 * float(np.ptp(fin[:, 0])) * 1.04, 0.0)
+    for at_bottom in (False, True):
+        for dx in sorted(np.linspace(-slack, slack, 41), key=abs):
+            x0 = layout.center[0] + dx - hw
+            x1 = x0 + 2 * hw
+            in_legend = fin[:, 0] < x0 + lw * 1.05
+            in_legend &= (fin[:, 1] < bottom + lh) if at_bottom else (fin[:, 1] > top - lh)
+            if not np.any(in_legend | ((fin[:, 0] > x1 - rw) & (fin[:, 1] > top - rh))):
+                return _Layout(center=layout.center + [dx, 0.0], half_width=hw,
+                               half_height=hh, depth=layout.depth), lw, at_bottom
+    content_h = float(np.ptp(fin[:, 1])) * 1.04
+    band = _layout(fin, span_z, style, top_band=lh / max(content_h, 1e-9))
+    return band, min(_LEGEND_W * 2 * band.half_width, lw), False
+
 def _timeline(replays, style: ReplayStyle):
     """Times shown (F,) and, per replay, the sample index drawn on each (F,): a single
     replay keeps its nearest-to-uniform samples; several share one uniform time line,
@@ -192,6 +226,23 @@ def _arrow_shapes(statics, nodes, path, start, vector, rgb, z, strip_w, head_len
                               [(0, 1, 2), (0, 2, 3)], rgb), np.eye(4)))
     return np.where(visible[:, None], start + vector, np.nan), clamped
 
+def view_end_time(replay: ReplayData) -> float:
+    """The last time [s] the view is framed on, the end of the stance: the last sample
+    with a loaded contact, or (contacts that never unload, e.g. a perch grip) the toe-off
+    time T; the whole replay when neither is known.  In flight the bird may rise out of
+    the view through its top (a ground jump climbs several body heights)."""
+    t = replay.t
+    t_end = float(t[-1])
+    if replay.n_contacts:
+        f = replay.contact_forces_world
+        loaded = np.any(np.all(np.isfinite(f), axis=2)
+                        & (np.hypot(f[..., 0], f[..., 1]) > 0), axis=1)
+        if loaded.any() and not loaded[-1]:
+            return float(t[np.nonzero(loaded)[0][-1]])
+        if replay.toe_off_time_s is not None:
+            return min(t_end, replay.toe_off_time_s)
+    return t_end
+
 
 def draw_replay(vis, replay: ReplayData, style: ReplayStyle | None = None, *,
                 ghosts=()) -> dict:
@@ -230,13 +281,15 @@ def draw_replay(vis, replay: ReplayData, style: ReplayStyle | None = None, *,
     shapes, nodes, points, span_z = bird_shapes(replay, frames, ROOT)
     statics = []  # (path, object, 4x4 transform)
     legend_rows = []
+    t_view = max(view_end_time(r) for r in replays)
+    view = times <= t_view + 1e-12  # the frames the view is framed on
 
     def z_of(kind: str) -> float:
         return _Z_ORDER[kind] * size * 0.01
 
     com_all = replay.com_world
     com = com_all[frames]
-    frame_points = [points, com]
+    frame_points = [points[view], com[view], com_all[replay.t <= t_view + 1e-12]]
     for g, (ghost, gframes) in enumerate(zip(ghosts, all_frames[1:], strict=True)):
         name, rgb = GHOST_COLOURS[g]
         gs, gn, gp, gz = bird_shapes(ghost, gframes, f"{ROOT}/ghost{g}", ghost_rgb=rgb,
@@ -244,7 +297,7 @@ def draw_replay(vis, replay: ReplayData, style: ReplayStyle | None = None, *,
         shapes += gs
         nodes += gn
         span_z = max(span_z, gz)
-        frame_points += [gp, ghost.com_world[gframes]]
+        frame_points += [gp[view], ghost.com_world[gframes][view]]
         trail = ribbon(ghost.com_world[::max(1, ghost.n_frames // 2000)], 0.6 * strip_w, rgb)
         if trail is not None:
             statics.append((f"{ROOT}/ghost{g}/com_path", trail,
@@ -307,7 +360,7 @@ def draw_replay(vis, replay: ReplayData, style: ReplayStyle | None = None, *,
     acc_tip, acc_clamped = _arrow_shapes(
         statics, nodes, f"{ROOT}/acceleration", com, acc * acc_scale,
         COLOURS["acceleration"], z_of("acceleration"), strip_w, head_len, clamp_m)
-    frame_points += [reaction_tip, acc_tip, anchor]
+    frame_points += [reaction_tip[view], acc_tip[view], anchor[view]]
     nodes.append(Node(f"{ROOT}/com_marker",
                       position=np.column_stack([com, np.full(f, z_of("com_marker"))])))
     statics.append((f"{ROOT}/com_marker/shape", disc(0.35 * marker, COLOURS["com_marker"]),
@@ -331,37 +384,25 @@ def draw_replay(vis, replay: ReplayData, style: ReplayStyle | None = None, *,
         frame_points.append(np.array([[ground_x - perch_r, replay.ground_y_m - 2 * perch_r],
                                       [ground_x + perch_r, replay.ground_y_m]]))
     else:
-        frame_points.append(np.array([[com[0, 0], replay.ground_y_m - 0.03 * size]]))
+        # the ground line and the CoP triangle under it (0.85 marker deep)
+        frame_points.append(np.array([[com[0, 0], replay.ground_y_m - 0.06 * size]]))
 
     # The legend (above the motion, left) and the time readout (above, right).
+    if replay.support == "perch":
+        legend_rows.insert(0, (COLOURS["perch"], perch_legend(replay.perch_diameter_m)))
     legend, legend_px = legend_png([*_default_legend(), *legend_rows])
     pts = np.vstack([p.reshape(-1, 2) for p in frame_points])
-    fin = pts[np.all(np.isfinite(pts), axis=1)]
-    content_w = float(np.ptp(fin[:, 0])) * 1.04
-    content_h = float(np.ptp(fin[:, 1])) * 1.04
-    legend_w = 0.36 * max(content_w, 4 / 3 * content_h)
-    legend_h = legend_w * legend_px[1] / legend_px[0]
-    # The text goes into the top corners of the view when nothing is drawn there, else
-    # into a band above the motion.
-    layout = _layout(pts, span_z, style)
-    x0, x1 = layout.center[0] - layout.half_width, layout.center[0] + layout.half_width
-    top = layout.center[1] + layout.half_height
-    lw = min(legend_w, 0.55 * 2 * layout.half_width) * 1.05
-    rw, rh = 0.36 * 2 * layout.half_width * 1.05, 0.16 * layout.half_height
-    in_legend = (fin[:, 0] < x0 + lw) & (fin[:, 1] > top - lw * legend_px[1] / legend_px[0] * 1.1)
-    in_readout = (fin[:, 0] > x1 - rw) & (fin[:, 1] > top - rh)
-    if np.any(in_legend | in_readout):
-        layout = _layout(pts, span_z, style, top_band=(legend_h * 1.08) / max(content_h, 1e-9))
+    layout, legend_w, legend_low = _place_text(pts, span_z, style, legend_px[1] / legend_px[0])
     hw, hh = layout.half_width, layout.half_height
     cx, cy = layout.center
-    legend_w = min(legend_w, 0.55 * 2 * hw)
     legend_mesh, legend_h = image_plane(legend, legend_w, legend_px)
     margin = 0.02 * hh
+    legend_y = cy - hh + margin + 0.5 * legend_h if legend_low else cy + hh - margin - 0.5 * legend_h
     statics.append((f"{ROOT}/legend", legend_mesh,
-                    compose([cx - hw + margin + 0.5 * legend_w, cy + hh - margin - 0.5 * legend_h,
-                             z_of("text")], (0, 0, 0, 1))))
+                    compose([cx - hw + margin + 0.5 * legend_w, legend_y, z_of("text")],
+                            (0, 0, 0, 1))))
     t_over = replay.duration_s
-    readout_w = 0.36 * 2 * hw
+    readout_w = _READOUT_W * 2 * hw
     title, title_px = text_png(replay.label)
     title_mesh, title_h = image_plane(title, min(readout_w, 2 * hw * title_px[0] / 1600),
                                       title_px)
