@@ -736,3 +736,117 @@ def test_cli_replay_compares_result_dirs_in_slow_motion(tmp_path):
     assert fps.pop() == pytest.approx(0.1 * 29 / (t.max() - t.min()), rel=1e-9)
     bad = run_cli("replay", str(a), "--html", str(html), "--speed", "-1")
     assert bad.returncode == 2 and "speed" in bad.stderr and len(bad.stderr.splitlines()) == 1
+
+
+# ------------------------------------------------- perch diameter, toe-off time, framing
+
+def _dove_trial_with(tmp_path, line: str | None) -> Path:
+    from avianid.kinematics.trials import DEFAULT_TRIALS, trial_path
+
+    text = trial_path(DEFAULT_TRIALS["perch"]).read_text(encoding="utf-8").splitlines()
+    if line is not None:
+        text.insert(1, line)  # among the metadata lines, before the header
+    p = tmp_path / "dove.csv"
+    p.write_text("\n".join(text) + "\n", encoding="utf-8")
+    return p
+
+
+def test_perch_diameter_from_the_kinematics_file_reaches_run_json_and_the_scene(tmp_path):
+    import json
+
+    from avianid.jobs import PerchOptions, perch_job, write_result
+    from avianid.jobs.result_dir import job_replay, load_replays
+    from avianid.kinematics import read_kinematics, write_kinematics
+
+    path = _dove_trial_with(tmp_path, "# perch_diameter_m: 0.025")
+    kf = read_kinematics(path)
+    assert kf.metadata.perch_diameter_m == 0.025
+    write_kinematics(tmp_path / "again.csv", kf)  # written back, read back the same
+    assert read_kinematics(tmp_path / "again.csv").metadata.perch_diameter_m == 0.025
+    job = perch_job(PerchOptions(kinematics=path, compare_without_wings=False))
+    assert job.info["perch_diameter_m"] == 0.025
+    out = write_result(tmp_path / "res", job)
+    assert json.loads((out / "run.json").read_text())["perch_diameter_m"] == 0.025
+    for rep in (job_replay(job), load_replays([out])[0]):
+        assert rep.support == "perch" and rep.perch_diameter_m == 0.025
+        scene, _ = _scene(rep, ReplayStyle(max_frames=5))
+        assert scene.geometry(f"{P}/perch")["radiusTop"] == pytest.approx(0.0125)
+    # without the key: null in run.json, and the stated default is drawn
+    plain = perch_job(PerchOptions(compare_without_wings=False))
+    assert plain.info["perch_diameter_m"] is None
+    from avianid.viz.palette import DEFAULT_PERCH_DIAMETER_M, perch_legend
+
+    scene, _ = _scene(job_replay(plain), ReplayStyle(max_frames=5))
+    assert scene.geometry(f"{P}/perch")["radiusTop"] == pytest.approx(0.5 * DEFAULT_PERCH_DIAMETER_M)
+    assert "12 mm" in perch_legend(None) and "default" in perch_legend(None)
+    assert "25 mm" in perch_legend(0.025)
+
+
+@pytest.mark.parametrize("value", ["-0.01", "0", "nan", "inf", "12mm", ""])
+def test_bad_perch_diameter_names_the_key_and_the_file(tmp_path, value):
+    from avianid.kinematics import read_kinematics
+
+    path = _dove_trial_with(tmp_path, f"# perch_diameter_m: {value}")
+    with pytest.raises(InputError) as err:
+        read_kinematics(path)
+    assert err.value.field == "perch_diameter_m"
+    assert str(path) in str(err.value)
+
+
+def test_replays_use_the_trials_toe_off_time_for_t_over_T():
+    """``job_replay`` and ``avianid reproduce``'s replays: T is the trial's toe-off time
+    (0.165 s for the dove, 0.09 s for the guinea fowl), not the last replayed time."""
+    from types import SimpleNamespace
+
+    from avianid.jobs import GroundOptions, PerchOptions, ground_job, perch_job
+    from avianid.jobs.result_dir import job_replay
+    from avianid.kinematics import read_kinematics
+    from avianid.kinematics.trials import DEFAULT_TRIALS, trial_path
+    from avianid.studies.reproduce_files import reproduction_replays
+
+    t_perch, t_ground = (read_kinematics(trial_path(DEFAULT_TRIALS[k])).metadata.toe_off_time_s
+                         for k in ("perch", "ground"))
+    perch = perch_job(PerchOptions(compare_without_wings=False))
+    runs = {k: ground_job(GroundOptions(stiffness=k)) for k in ("soft", "firm")}
+    assert job_replay(perch).duration_s == t_perch < job_replay(perch).t[-1]
+    assert job_replay(runs["soft"]).duration_s == t_ground < job_replay(runs["soft"]).t[-1]
+    rep = SimpleNamespace(results={
+        "perch": (perch.result, None),
+        "ground": (runs["soft"].result.bird, {k: j.result for k, j in runs.items()}, t_ground)})
+    replays = reproduction_replays(rep)
+    assert set(replays) == {"perch_diamond_dove", "ground_guinea_fowl_soft",
+                            "ground_guinea_fowl_firm"}
+    for name, r in replays.items():
+        assert r.duration_s == (t_perch if name.startswith("perch") else t_ground), name
+        # the readout of the frame at t = T reads t/T = 1.00
+        k = int(np.argmin(np.abs(r.t - r.duration_s)))
+        assert sc.readout_text(float(r.t[k]), r.duration_s, None).endswith("= 1.00")
+
+
+def test_view_holds_the_bird_and_arrows_through_the_stance(dove, perch_case):
+    """Every body and leg shape of every frame up to the end of the stance lies inside the
+    framed view (the browser tests check the arrows' pixels)."""
+    from avianid.viz.bird_scene import bird_shapes
+
+    _, _, rep = perch_case
+    assert sc.view_end_time(rep) == rep.t[-1]  # a grip that never lets go: all of it
+    _, summary = _scene(rep, ReplayStyle(max_frames=30))
+    frames = summary["frames"]
+    _, _, pts, _ = bird_shapes(rep, frames, "x")
+    c, hw, hh = summary["center_m"], summary["half_width_m"], summary["half_height_m"]
+    assert np.all(np.abs(pts[..., 0] - c[0]) < hw) and np.all(np.abs(pts[..., 1] - c[1]) < hh)
+    # a stance that ends: the ground simulation's last loaded contact
+    from avianid.jobs import GroundOptions, ground_job
+    from avianid.jobs.result_dir import job_replay
+
+    g = job_replay(ground_job(GroundOptions(stiffness="firm")))
+    f = g.contact_forces_world
+    loaded = np.any(np.isfinite(f[..., 1]), axis=1)
+    t_end = sc.view_end_time(g)
+    assert loaded[g.t <= t_end].any() and not loaded[g.t > t_end].any()
+    _, summary = _scene(g, ReplayStyle(max_frames=60))
+    frames = summary["frames"]
+    stance = g.t[frames] <= t_end
+    _, _, pts, _ = bird_shapes(g, frames[stance], "x")
+    c, hw, hh = summary["center_m"], summary["half_width_m"], summary["half_height_m"]
+    assert np.all(np.abs(pts[..., 0] - c[0]) < hw) and np.all(np.abs(pts[..., 1] - c[1]) < hh)
