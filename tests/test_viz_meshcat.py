@@ -673,6 +673,11 @@ def test_time_readout_shows_one_image_per_frame_in_step_with_the_animation(perch
     for k in range(12):
         shown = [int(p.rsplit("/", 1)[1]) for p in paths if scene.visible(p, k)]
         assert shown == [k], (k, shown)
+    # every clip lasts the whole animation (three.js loops each clip on its own length:
+    # a shorter one would show its readout again on later frames of a playing viewer)
+    for p in paths:
+        for track in scene.clips[p]["tracks"]:
+            assert max(key["time"] for key in track["keys"]) == 11, p
     from avianid.viz.labels import readout_text
 
     assert readout_text(0.05, 0.1, 0.1) == "t =   50.0 ms   t/T = 0.50   (x0.1 speed)"

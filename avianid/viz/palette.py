@@ -62,11 +62,11 @@ LEGEND = (
 
 
 def perch_legend(diameter_m: float | None) -> str:
-    """The perch's legend row: its diameter, and where it comes from."""
+    """The perch's legend row: its diameter, and where it comes from (the kinematics file's
+    metadata key ``perch_diameter_m``, else the default)."""
     if diameter_m is None:
-        return (f"perch, {DEFAULT_PERCH_DIAMETER_M * 1e3:g} mm diameter (default; "
-                "kinematics key perch_diameter_m)")
-    return f"perch, {diameter_m * 1e3:.3g} mm diameter (kinematics key perch_diameter_m)"
+        return f"perch, {DEFAULT_PERCH_DIAMETER_M * 1e3:g} mm diameter (default; key perch_diameter_m)"
+    return f"perch, {diameter_m * 1e3:.3g} mm diameter (key perch_diameter_m)"
 
 
 __all__ = ["ARROW_CLAMP", "ARROW_LENGTH_PER_WEIGHT", "BODY_OPACITY", "COLOURS",

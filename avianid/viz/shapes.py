@@ -231,10 +231,13 @@ def tracks(node: Node, fps: float) -> AnimationClip | None:
 
 def sparse_visibility(n_frames: int, k: int, fps: float) -> AnimationClip:
     """A clip showing a node on frame ``k`` of ``n_frames`` only (boolean tracks hold
-    their value until the next key, so three keys suffice)."""
+    their value until the next key, so a few keys suffice).  Its last key is on the last
+    frame, so that every clip lasts as long as the animation: a shorter one would loop
+    on its own period and show its node again on later frames."""
     keys = {0: k == 0, k: True}
     if k + 1 < n_frames:
         keys[k + 1] = False
+    keys[n_frames - 1] = k == n_frames - 1
     frames = sorted(keys)
     return AnimationClip(tracks={"visible": AnimationTrack(
         "visible", "boolean", frames=frames, values=[keys[f] for f in frames])}, fps=fps)
