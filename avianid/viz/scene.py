@@ -20,8 +20,12 @@ Design choices (why):
   the avianid world (y up) appears upright in meshcat's z-up scene, and shifted so the
   framed box is centred on the origin -- the orbit controls look at the origin.  The
   camera is orthographic and looks along -z (a side view, a true sagittal projection like
-  the paper's figures); the box holds the bird on every frame, its CoM trail, the arrows
-  and the legend band above them.
+  the paper's figures); the box holds the body and legs, the CoM trail and the arrows on
+  every frame of the stance (:func:`view_end_time`), not the flight: a ground jump climbs
+  several body heights, and a view holding all of it would leave the bird a few per cent
+  of the frame.  The legend (top left, else bottom left) and the time readout (top right)
+  go into corners the motion leaves free, the view sliding sideways within its slack to
+  make room; else into a band above the motion.
 * Overlays use materials with ``depthTest`` off in the transparent pass, so they are drawn
   over the bird (as in the paper); their small z offsets only order them.
 * The static page (:mod:`avianid.viz.html_page`) replays the recorded commands in order.
