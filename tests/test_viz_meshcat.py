@@ -855,3 +855,11 @@ def test_view_holds_the_bird_and_arrows_through_the_stance(dove, perch_case):
     _, _, pts, _ = bird_shapes(g, frames[stance], "x")
     c, hw, hh = summary["center_m"], summary["half_width_m"], summary["half_height_m"]
     assert np.all(np.abs(pts[..., 0] - c[0]) < hw) and np.all(np.abs(pts[..., 1] - c[1]) < hh)
+
+
+def test_readme_screenshots_are_small_pngs():
+    """README's replay screenshots (taken by tests/test_replay_browser.py) stay small."""
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    for name in ("replay_ground.png", "replay_perch.png"):
+        data = (docs / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) < 150_000, name
