@@ -39,6 +39,7 @@ time_s,toe,ankle,knee,hip
 | `interpolation` | no | knots only: `cubic` (default, the paper's) or `quintic` (dense exact data; 6+ rows) |
 | `toe_off_time_s` | no | time [s] the toes lose contact, within the time span |
 | `cutoff_hz` | no | smoothing cut-off [Hz] for `sampling: dense` (used when none is passed) |
+| `perch_diameter_m` | no | diameter [m] of the perch (perch trials; positive; the replay's default 0.012) |
 | `notes` | no | free text |
 | `target_<name>` | no | a validation target, kept as text (e.g. `target_peak_fy_over_mg: 2`) |
 | `x_<name>` | no | any other user key, kept verbatim |
@@ -169,7 +170,8 @@ SEGMENT_ALIASES: dict[str, tuple[str, ...]] = {
 
 
 _META_REQUIRED = ("species", "convention", "provenance", "source")
-_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes", "interpolation", "cutoff_hz")
+_META_OPTIONAL = ("angle_unit", "sampling", "toe_off_time_s", "notes", "interpolation", "cutoff_hz",
+                  "perch_diameter_m")
 MEASURED_ANGLE_COLUMNS = ("foot_absolute_angle", "body_absolute_angle")
 """Video-measured absolute angles a file may carry; kept, never used by the model."""
 
@@ -198,6 +200,8 @@ class KinematicsMetadata:
     """``target_*`` and ``x_*`` keys, in file order, values as text."""
     interpolation: str | None = None
     """``sampling: knots`` only: "cubic" or "quintic"; None (absent): cubic."""
+    perch_diameter_m: float | None = None
+    """The perch's diameter [m] (perch trials); None: not given."""
 
     def __post_init__(self):
         _check_metadata(self, "metadata")
@@ -236,6 +240,10 @@ def _check_metadata(md, source: str) -> None:
     if md.cutoff_hz is not None and md.sampling != "dense":
         raise InputError("applies to 'sampling: dense' files only (knots are interpolated "
                          "exactly)", source=source, field="cutoff_hz", value=md.cutoff_hz)
+    d = getattr(md, "perch_diameter_m", None)
+    if d is not None and not (math.isfinite(d) and d > 0):
+        raise InputError("must be a positive, finite diameter [m], e.g. 0.012 for a 12 mm "
+                         "perch", source=source, field="perch_diameter_m", value=d)
     for key, _ in md.extra:
         if not (key.startswith("target_") or key.startswith("x_")):
             raise InputError("extra keys must start with 'target_' or 'x_'", source=source,
@@ -485,7 +493,7 @@ def read_kinematics(path: str | Path, *, convention: str | None = None,
     if missing:
         raise InputError(f"missing metadata {missing}: add lines like '# {missing[0]}: ...' "
                          "before the header", source=source, field=missing[0])
-    for key in ("toe_off_time_s", "cutoff_hz"):
+    for key in ("toe_off_time_s", "cutoff_hz", "perch_diameter_m"):
         if key in meta:
             meta[key] = _parse_float(str(meta[key]), source, key, None, raw[key][1])
     for key in ("convention", "angle_unit", "provenance", "sampling", "interpolation"):
@@ -530,6 +538,8 @@ def write_kinematics(path: str | Path, data: KinematicsFile) -> None:
         lines.append(f"# toe_off_time_s: {_fmt(md.toe_off_time_s)}")
     if md.cutoff_hz is not None:
         lines.append(f"# cutoff_hz: {_fmt(md.cutoff_hz)}")
+    if md.perch_diameter_m is not None:
+        lines.append(f"# perch_diameter_m: {_fmt(md.perch_diameter_m)}")
     if md.notes:
         lines.append(f"# notes: {md.notes}")
     lines += [f"# {k}: {v}" for k, v in md.extra]
