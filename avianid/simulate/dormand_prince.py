@@ -1,8 +1,15 @@
 """Dormand-Prince 5(4) with error control and dense output, for the centroidal engine.
 
 The contact-law switches (a contact point entering or leaving the ground, loading or
-unloading: where the force is not smooth) are located as events by bisection on the
-dense output and crossed within ``event_tolerance_s``, so no step straddles a force kink.
+unloading: where the force is not smooth) are located as events on the dense output and
+crossed within ``event_tolerance_s``, so no step straddles a force kink.  The switches are
+the sign changes of two continuous functions per contact, computed from the dense state
+without a dynamics evaluation (:mod:`avianid.simulate.events_root`): the penetration
+-(y + r_y) and min(k delta + c delta', k delta) (the unclamped normal force, positive only
+while penetrating); an Illinois root finder brackets the first one.  Contact laws without
+``stiffness_n_per_m`` / ``damping_n_s_per_m`` fall back to bisection on the mode.
+The counts of evaluations by purpose are kept in ``run.mon.breakdown`` (and returned as
+``SimulationResult.evaluation_breakdown``).
 The stages are hand-unrolled on the six root-state floats (the centroidal fast path);
 the prescribed whole-body quantities come from a Hermite table (:mod:`avianid.simulate.tables`).
 """
@@ -11,9 +18,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from ..errors import SimulationError
+from .events_root import first_switch, switch_parameters
 from .monitor import output_grid
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _Table, lerp_geometry
@@ -57,6 +63,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     eps = st.event_tolerance_s
     out_grid = output_grid(t0, t1, st.output_step_s)
     n_out = len(out_grid)
+    out_grid_list = out_grid.tolist()
     i_out = 0
 
     n_p = 10 + (4 * run.nc if geo_const is None else 0)
@@ -72,6 +79,11 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             )
         return V[:, :10].tolist(), [geo_const] * len(times)
 
+    bd = mon.breakdown
+    for key in ("accepted", "rejected", "straddling", "event_location", "crossing", "initial"):
+        bd.setdefault(key, 0)
+    switch_law = switch_parameters(run.law)
+
     def evaluate_at(t: float, s):
         P, GEO = rows([t])
         aux = []
@@ -82,11 +94,14 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     t = t0
     s = tuple(s0)
     k1, g1, aux1 = evaluate_at(t, s)
+    bd["initial"] += 1
     mon.check_contacts(t, aux1)
     mon.track_peak(aux1)
     mode = contact_mode(aux1)
     loaded = loaded_mask(aux1)
     h = min(st.max_step_s, 1e-4, t1 - t0)
+    rejected = False  # the last attempt was rejected: the next step may not grow
+    h_resume = None  # the step size to resume with after crossing a contact switch
     attempts = 0
     while t < t1:
         attempts += 1
@@ -181,29 +196,37 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             err2 += (e / sc) ** 2
         err = math.sqrt(err2 / 6.0)
         if not math.isfinite(err):
+            bd["rejected"] += 6
             if not all(math.isfinite(v) for v in s):
                 mon.fail_nonfinite(t)
             h *= 0.1
-            continue
-        if err > 1.0:
-            h *= max(0.2, 0.9 * err**-0.2)
+            rejected = True
             continue
         mode7 = contact_mode(aux7)
         Q = None
         if mode7 != mode:
-            # a contact switch inside the step: find it on the dense output
+            # a contact switch inside the step (whether or not the step passed the error
+            # test: a kink inflates the error estimate): find it on the dense output
+            bd["straddling"] += 6
+            if h_resume is None:
+                h_resume = h
             Q = _dense_coefficients((K1, K2, K3, K4, K5, K6, K7))
-            tau_l, tau_r = _locate_dense(run, s, Q, h, mode, P[4], g1, GEO[4], eps)
+            bracket = None
+            if switch_law is not None:
+                bracket = first_switch(s, Q, h, g1, GEO[4], switch_law, 0.25 * eps)
+            if bracket is None:
+                bracket = _locate_dense(run, s, Q, h, mode, P[4], g1, GEO[4], eps)
+            tau_l, tau_r = bracket
             if tau_r > eps:
                 h = tau_l  # redo the step to end just before the switch
                 continue
             # the switch lies within eps of t: step across it along the dense output
             # (over <= eps the straddling step's interpolant is as good as any step)
-            Ql = Q.tolist()
             dt_cross = tau_r
             while True:
-                s_x = _dense_state(s, Ql, h, dt_cross / h)
+                s_x = _dense_state(s, Q, h, dt_cross / h)
                 kx, gx, auxx = evaluate_at(t + dt_cross, s_x)
+                bd["crossing"] += 1
                 if contact_mode(auxx) != mode:
                     break
                 if dt_cross >= h:
@@ -219,26 +242,37 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             mon.check_contacts(t_x, auxx)
             mon.track_peak(auxx)
             t, s, k1, g1, aux1, mode = t_x, s_x, kx, gx, auxx, contact_mode(auxx)
+            # the law is smooth again beyond the switch: resume with the step size that
+            # met the switch rather than regrow from the tiny steps that located it
+            h, h_resume = h_resume, None
             continue
+        if err > 1.0:
+            bd["rejected"] += 6
+            h *= max(0.2, 0.9 * err**-0.2)
+            rejected = True
+            continue
+        bd["accepted"] += 6
         # accepted, smooth step: outputs from the dense output
         j = i_out
-        while j < n_out and out_grid[j] <= t_end:
+        while j < n_out and out_grid_list[j] <= t_end:
             j += 1
         if j > i_out:
             if Q is None:
                 Q = _dense_coefficients((K1, K2, K3, K4, K5, K6, K7))
-            u = (out_grid[i_out:j] - t) / h
-            so = _dense_states(s, Q, h, u)
-            if out_grid[j - 1] >= t_end:
+            times = out_grid_list[i_out:j]
+            so = _dense_states(s, Q, h, [(x - t) / h for x in times])
+            if times[-1] >= t_end:
                 so[-1] = s_new
-            mon.out_t.extend(out_grid[i_out:j].tolist())
-            mon.out_s.extend(so.tolist() if isinstance(so, np.ndarray) else so)
+            mon.out_t.extend(times)
+            mon.out_s.extend(so)
             i_out = j
         mon.check_contacts(t_end, aux7)
         mon.track_peak(aux7)
         run.check_energy(t_end, s_new, P[4])
         t, s, k1, g1, aux1 = t_end, s_new, K7, GEO[4], aux7
-        h *= 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
+        fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
+        h *= min(fac, 1.0) if rejected else fac
+        rejected = False
     if not mon.out_t or mon.out_t[-1] < t1 - 1e-12:
         mon.out_t.append(t1)
         mon.out_s.append(s)
@@ -249,7 +283,6 @@ def _locate_dense(run, s, Q, h, mode, p, geo_a, geo_b, eps):
     returns the bracket (tau_l, tau_r) [s after t], width <= eps / 4."""
     f = run.dynamics
     moving = geo_a is not geo_b
-    Q = Q.tolist()
 
     def mode_at(tau: float) -> int:
         u = tau / h
@@ -261,6 +294,7 @@ def _locate_dense(run, s, Q, h, mode, p, geo_a, geo_b, eps):
         aux = []
         f(*st, p, geo, aux)
         run.mon.evaluations += 1
+        run.mon.breakdown["event_location"] += 1
         return contact_mode(aux)
 
     return bisect_switch(lambda tau: mode_at(tau) != mode, 0.0, h, 0.25 * eps)
@@ -278,12 +312,22 @@ _DP_DENSE = (
     (0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844),
     (0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423),
 )
-_DP_DENSE_ARRAY = np.array(_DP_DENSE)
 
 
 def _dense_coefficients(K):
-    """Q (6, 4) with Q[j, r] = sum_i K_i[j] P[i, r]."""
-    return np.array(K).T @ _DP_DENSE_ARRAY
+    """Q (6 rows of 4, nested lists) with Q[j][r] = sum_i K_i[j] P[i][r] (P: _DP_DENSE,
+    whose second row is zero).  Plain floats: for one step numpy's call overhead costs
+    more than the arithmetic."""
+    (p11, p12, p13, p14), _, (_, p32, p33, p34), (_, p42, p43, p44), (_, p52, p53, p54), \
+        (_, p62, p63, p64), (_, p72, p73, p74) = _DP_DENSE
+    K1, _, K3, K4, K5, K6, K7 = K
+    return [
+        [k1 * p11,
+         k1 * p12 + k3 * p32 + k4 * p42 + k5 * p52 + k6 * p62 + k7 * p72,
+         k1 * p13 + k3 * p33 + k4 * p43 + k5 * p53 + k6 * p63 + k7 * p73,
+         k1 * p14 + k3 * p34 + k4 * p44 + k5 * p54 + k6 * p64 + k7 * p74]
+        for k1, k3, k4, k5, k6, k7 in zip(K1, K3, K4, K5, K6, K7, strict=True)
+    ]
 
 
 def _dense_state(s, Q, h, u: float):
@@ -294,8 +338,6 @@ def _dense_state(s, Q, h, u: float):
     )
 
 
-def _dense_states(s, Q, h, u: np.ndarray) -> np.ndarray:
-    """States (m, 6) at fractions u (m,) of the step."""
-    U = np.stack([u, u * u, u**3, u**4], axis=0)  # (4, m)
-    return np.asarray(s)[None, :] + h * (Q @ U).T
-
+def _dense_states(s, Q, h, u) -> list:
+    """States (tuples) at fractions u of the step."""
+    return [_dense_state(s, Q, h, x) for x in u]

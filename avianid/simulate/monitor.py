@@ -33,6 +33,8 @@ class RunMonitor:
         self.pen_limit = settings.max_penetration_over_toe_length * toe_length_m
         self.ke_limit = settings.max_kinetic_energy_over_mgl * mass_kg * G * toe_length_m
         self.evaluations = 0
+        # evaluations by purpose, where an integrator counts them (the adaptive one does)
+        self.breakdown: dict[str, int] = {}
         self.out_t: list[float] = []
         self.out_s: list = []  # states: tuples (centroidal engine) or arrays (multibody)
         self.log = TransitionLog()

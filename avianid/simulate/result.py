@@ -168,7 +168,9 @@ class SimulationResult:
     passive_joints (names); joint_torque (n, nq - 3) generalised force at every non-root
     joint [N m] (actuator, spring, or for prescribed joints the torque that makes them
     follow the motion), all in coordinate order.  Kinematic rigid-joint runs leave them
-    empty / None.
+    empty / None.  evaluation_breakdown: where the adaptive integrator counts them, the
+    dynamics evaluations by purpose (accepted and rejected steps, steps straddling a
+    contact switch, event location, crossing the switch, the initial one), else None.
     """
 
     t: np.ndarray
@@ -197,6 +199,7 @@ class SimulationResult:
     tracking_error: np.ndarray | None = None
     passive_joints: tuple[str, ...] = ()
     joint_torque: np.ndarray | None = None
+    evaluation_breakdown: dict | None = None
 
     def __post_init__(self) -> None:
         n = self.t.shape[0]
@@ -340,6 +343,7 @@ def assemble_result(
         contact_names=names,
         coordinate_names=coordinate_names,
         contact=run.law,
+        **({"evaluation_breakdown": dict(run.breakdown)} if run.breakdown else {}),
         **(result_extra or {}),
         **series,
     )
