@@ -319,8 +319,11 @@ def test_rk4_agrees_with_the_stiff_integrator_below_its_stability_limit(bird, mo
     stable at 4e-6 s and agrees with Radau; at 2e-5 s it blows up, loudly."""
     act = Actuation.pd(1e3, armature_kg_m2=4e-4)
     span = dict(t_end_s=0.01, output_step_s=1e-3)
+    # a tight Radau for the 1e-9 comparison (its default tolerances are looser)
+    tight = dict(rtol=1e-7, atol=1e-9)
     ref = simulate(
-        bird.model, motion, "firm", settings=SimulationSettings(integrator="adaptive", **span), actuation=act
+        bird.model, motion, "firm", settings=SimulationSettings(integrator="adaptive", **span, **tight),
+        actuation=act,
     )
     r = simulate(
         bird.model,

@@ -9,6 +9,15 @@ from ._common import FORCE_HELP, number, output, print_json
 
 
 def _cmd_bench(args) -> int:
+    if args.precision is not None:
+        from ..studies.precision import format_precision, run_precision
+
+        doc = run_precision(args.precision or None)
+        if args.json:
+            print_json(doc)
+        else:
+            print(format_precision(doc))
+        return 0
     from ..studies.bench import format_bench, run_bench
 
     r = run_bench(sweep=not args.no_sweep, repeats=args.repeats, dynamic=not args.no_dynamic)
@@ -74,6 +83,10 @@ def add_parsers(sub) -> None:
     s.add_argument("--no-sweep", action="store_true", help="skip the sweep throughput figure")
     s.add_argument("--no-dynamic", action="store_true",
                    help="skip the PD / series-elastic / articulated-foot runs")
+    s.add_argument("--precision", nargs="?", const="", default=None, metavar="FIGURE",
+                   help="instead: the work-precision diagram of the ground job's integrators "
+                   "(take-off errors vs evaluations and wall time over rtol/atol and RK4 steps) "
+                   "as a table, and as a figure written to FIGURE (e.g. precision.png) if given")
     s.set_defaults(func=_cmd_bench)
 
     from ..studies import sweep

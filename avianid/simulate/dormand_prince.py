@@ -23,6 +23,7 @@ from .events_root import first_switch, switch_parameters
 from .monitor import output_grid
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _Table, lerp_geometry
+from .tolerances import tolerances
 
 
 def dp5(run, t0: float, t1: float, s0: tuple) -> None:
@@ -59,7 +60,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
         -22.0 / 525.0,
         1.0 / 40.0,
     )
-    rtol, atol = st.rtol, st.atol
+    rtol, atol = tolerances(st, "dp5")
     eps = st.event_tolerance_s
     out_grid = output_grid(t0, t1, st.output_step_s)
     n_out = len(out_grid)

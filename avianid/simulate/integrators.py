@@ -11,6 +11,9 @@ to t1 [s], writing output samples, transitions and counters into ``run.mon``:
 - ``"radau"``: Radau IIA order 5, implicit (:mod:`avianid.simulate.radau`, the multibody
   engine's adaptive method: its runs are stiff).
 
+Their tolerances, where the settings leave rtol / atol None, are each method's own
+(:data:`avianid.simulate.tolerances.DEFAULT_TOLERANCES`).
+
 The user-facing setting is one of :data:`INTEGRATOR_CHOICES`: ``"rk4"`` or ``"adaptive"``,
 the latter meaning the engine's own adaptive method (``run.ADAPTIVE_METHOD``).
 """
@@ -33,6 +36,7 @@ from .switching import (
 
 ADAPTIVE = "adaptive"
 INTEGRATOR_CHOICES: tuple[str, ...] = ("rk4", ADAPTIVE)
+
 
 
 class FixedStepRun(SwitchingRun, Protocol):

@@ -16,6 +16,7 @@ from ..errors import SimulationError
 from .monitor import output_grid
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _ReferenceTable
+from .tolerances import tolerances
 
 
 def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
@@ -30,21 +31,32 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
 
     st = run.settings
     mon = run.mon
+    rtol, atol = tolerances(st, "radau")
     table = _ReferenceTable(run.engine, t0, t1, st.table_step_s)
+    cache: dict[float, tuple] = {}
+
+    def ref_at(t: float):
+        # the Newton iterations revisit the same stage times: one table lookup each
+        r = cache.get(t)
+        if r is None:
+            if len(cache) > 256:
+                cache.clear()
+            r = cache[t] = table([t])[0]
+        return r
 
     def fun(t, s):
-        return run.deriv(s, table([t])[0])
+        return run.deriv(s, ref_at(t))
 
     def aux_at(t, s):
         aux = []
-        run.deriv(s, table([t])[0], aux)
+        run.deriv(s, ref_at(t), aux)
         return aux
 
     def jac(t, s):
         # forward differences with bounded steps: scipy's own num_jac grows the step
         # without limit for a coordinate that has no effect (the root height in
         # flight) until it perturbs it by 1e300
-        ref = table([t])[0]
+        ref = ref_at(t)
         f0 = run.deriv(s, ref)
         J = np.empty((s.size, s.size))
         step = 1e-8 * np.maximum(np.abs(s), 1e-2)
@@ -74,8 +86,8 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
             t,
             s,
             t1,
-            rtol=st.rtol,
-            atol=st.atol,
+            rtol=rtol,
+            atol=atol,
             max_step=st.max_step_s,
             first_step=max(min(h0, t1 - t), 1e-12),
             jac=jac,

@@ -45,7 +45,12 @@ class SimulationSettings:
                   (Dormand-Prince) for kinematic runs, "radau" (Radau IIA) for dynamic
                   runs, which are stiff (:mod:`avianid.simulate.multibody`).
     dt_s:         RK4 step [s] (paper: 1e-5).  Shortened slightly so it divides the span.
-    rtol, atol:   adaptive error tolerances (relative; absolute in SI units of the state).
+    rtol, atol:   adaptive error tolerances (relative; absolute in SI units of the state);
+                  None: the method's own (:data:`avianid.simulate.integrators.DEFAULT_TOLERANCES`,
+                  Dormand-Prince 1e-7 / 1e-5, Radau 1e-5 / 1e-7), picked from measured
+                  work-precision diagrams (``avianid bench --precision``): on the bundled
+                  firm-ground trial they keep the take-off speed within 0.01 % and the
+                  angle within 0.01 deg of the fine reference.
     max_step_s:   adaptive step ceiling [s].
     event_tolerance_s: adaptive: width [s] to which contact switches are located.
     output_step_s: spacing of the returned time series [s] (RK4: rounded to whole steps).
@@ -64,8 +69,8 @@ class SimulationSettings:
 
     integrator: str = "rk4"
     dt_s: float = 1e-5
-    rtol: float = 1e-7
-    atol: float = 1e-9
+    rtol: float | None = None
+    atol: float | None = None
     max_step_s: float = 1e-3
     event_tolerance_s: float = 1e-10
     output_step_s: float = 1e-4
@@ -81,10 +86,11 @@ class SimulationSettings:
     def __post_init__(self) -> None:
         if self.integrator not in INTEGRATOR_CHOICES:
             raise UnknownNameError("integrator", str(self.integrator), INTEGRATOR_CHOICES)
+        for name in ("rtol", "atol"):
+            if getattr(self, name) is not None:
+                _positive(name, getattr(self, name))
         for name in (
             "dt_s",
-            "rtol",
-            "atol",
             "max_step_s",
             "event_tolerance_s",
             "output_step_s",
