@@ -205,8 +205,8 @@ class _Dynamic:
         lwa = pin.LOCAL_WORLD_ALIGNED
         acc = {}
         for fid, jid, on_root in self.contacts:
-            pin.updateFramePlacement(m, d, fid)
-            p = d.oMf[fid].translation
+            # updateFramePlacement returns the placement it wrote: indexing d.oMf costs more
+            p = pin.updateFramePlacement(m, d, fid).translation
             vel = pin.getFrameVelocity(m, d, fid, lwa).linear
             px, py, vx, vy = float(p[0]), float(p[1]), float(vel[0]), float(vel[1])
             ft, fn = forces(-py, -vy, vx)
@@ -219,10 +219,11 @@ class _Dynamic:
                 fx, fy, mz = acc.get(jid, (0.0, 0.0, 0.0))
                 acc[jid] = (fx + ft, fy + fn, mz + px * fn - py * ft)
         fext = self.fext
+        oMi = d.oMi if self.contact_joints else None
         for jid in self.contact_joints:
             fx, fy, mz = acc[jid]
             world = pin.Force(np.array([fx, fy, 0.0]), np.array([0.0, 0.0, mz]))
-            fext[jid] = d.oMi[jid].actInv(world)
+            fext[jid] = oMi[jid].actInv(world)
 
     def _feedforward(self, qr, vr, ar) -> np.ndarray:
         """Inverse-dynamics torques of the reference with the foot held at its start pose."""

@@ -44,10 +44,16 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
             r = cache[t] = table([t])[0]
         return r
 
+    bd = mon.breakdown
+    for key in ("stages", "jacobian", "contact_checks"):
+        bd.setdefault(key, 0)
+
     def fun(t, s):
+        bd["stages"] += 1
         return run.deriv(s, ref_at(t))
 
     def aux_at(t, s):
+        bd["contact_checks"] += 1
         aux = []
         run.deriv(s, ref_at(t), aux)
         return aux
@@ -57,6 +63,7 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
         # without limit for a coordinate that has no effect (the root height in
         # flight) until it perturbs it by 1e300
         ref = ref_at(t)
+        bd["jacobian"] += s.size + 1
         f0 = run.deriv(s, ref)
         J = np.empty((s.size, s.size))
         step = 1e-8 * np.maximum(np.abs(s), 1e-2)
