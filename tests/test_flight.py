@@ -20,7 +20,9 @@ def runs():
     model = planar_model(leg_xml())
     out = {}
     for integrator in ("rk4", "adaptive"):
-        st = SimulationSettings(integrator=integrator, dt_s=1e-5, output_step_s=2e-4)
+        # tight adaptive tolerances: the checks below compare samples at 1e-6, finer than
+        # the take-off accuracy the defaults are chosen for
+        st = SimulationSettings(integrator=integrator, dt_s=1e-5, output_step_s=2e-4, rtol=1e-7, atol=1e-9)
         for friction in ("paper", "coulomb"):
             out[integrator, friction] = simulate(model, jump_motion(0.2), ground_contact("soft", friction),
                                                  settings=st)
