@@ -70,7 +70,22 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     n_p = 10 + (4 * run.nc if geo_const is None else 0)
     nc = run.nc
 
+    # fixed contacts: the ten whole-body columns by Horner's rule on plain floats (for five
+    # stage times numpy's call overhead costs more than the arithmetic)
+    coef10 = table.coefficients[:, :10, :].tolist() if geo_const is not None else None
+    inv_dt, last = 1.0 / table.dt, table.n - 1
+    t_table = table.t0
+
     def rows(times):
+        if coef10 is not None:
+            P = []
+            for t_ in times:
+                x_ = (t_ - t_table) * inv_dt
+                k_ = min(int(x_), last)
+                u_ = x_ - k_
+                P.append([a0 + u_ * (a1 + u_ * (a2 + u_ * (a3 + u_ * (a4 + u_ * a5))))
+                          for a0, a1, a2, a3, a4, a5 in coef10[k_]])
+            return P, [geo_const] * len(times)
         V = table.lookup(times)
         if geo_const is None:
             rows_ = V[:, :n_p].tolist()
