@@ -11,7 +11,7 @@ the window exactly when the CoP lies between the loaded toes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -23,7 +23,7 @@ from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from ..simulate import SimulationSettings, simulate
 from ..stability import StabilityWindows, stability_windows
-from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
+from .inputs import ModelOptions, as_dirs, check_motion, job_bird, job_model
 
 MAX_STEPS = 5_000_000
 """Most integration steps (span / dt) one ground job may take (refused up front past it)."""
@@ -158,12 +158,12 @@ def run_ground(bird: BirdModel, motion, stiffness: str | float = "firm",
 # The job as every caller runs it (CLI, sweeps, notebooks)
 # ---------------------------------------------------------------------------------------
 
-# The job's option fields as the CLI spells them: errors raised for a field name the option.
-CLI_OPTION_OF = {"stiffness": "--joint-stiffness", "joint_stiffness": "--joint-stiffness",
-                 "damping": "--joint-damping", "actuation": "--actuation", "mode": "--actuation",
-                 "stiffness_n_m_per_rad": "--foot-stiffness",
-                 "damping_n_m_s_per_rad": "--foot-damping", "friction_coefficient": "--mu",
-                 "friction": "--friction"}
+# The names the simulation layer gives its parameters -> the GroundOptions fields they come
+# from: the job's errors name the field the caller set (the CLI maps fields to options).
+FIELD_OF = {"stiffness": "joint_stiffness", "joint_stiffness": "joint_stiffness",
+            "damping": "joint_damping", "actuation": "actuation", "mode": "actuation",
+            "stiffness_n_m_per_rad": "foot_stiffness", "damping_n_m_s_per_rad": "foot_damping",
+            "friction_coefficient": "mu", "friction": "friction"}
 
 
 @dataclass(frozen=True)
@@ -171,8 +171,11 @@ class GroundOptions:
     """One ground job.
 
     kinematics: bundled trial name or kinematics file; None: the bundled guinea fowl trial.
-    species: bundled species name, TOML path, or a :class:`avianid.model.morphology.Morphology`.
-    model: how the bird model is built (``wings`` default False: the paper's guinea fowl).
+    species: None (the default): the species the kinematics file's ``species`` metadata
+        names; else a species name (bundled or in ``species_dirs``), a TOML path, or a
+        :class:`avianid.model.morphology.Morphology`, which the file's species must match.
+    model: how the bird model is built (``wings`` None: by the data; the bundled guinea fowl
+        trial has no wing motion, so its model is wingless, as the paper's).
     cutoff_hz: smoothing cut-off for 'sampling: dense' kinematics [Hz].
     stiffness: "soft" | "firm" | "hard" or the toe spring stiffness [N/m].
     integrator: "rk4" | "adaptive"; None: rk4 for the paper's (kinematic) model, adaptive
@@ -192,11 +195,13 @@ class GroundOptions:
     friction: the toes' friction law, "paper" | "loaded" | "coulomb"
         (:data:`avianid.dynamics.contact.FRICTION_LAWS`).
     mu: the "coulomb" law's friction coefficient [-].
+    species_dirs: more directories of species TOMLs (besides the bundled ones and
+        ``AVIANID_SPECIES_PATH``'s).
     """
 
     kinematics: str | Path | None = None
-    species: str | Path | Morphology = DEFAULT_SPECIES["ground"]
-    model: ModelOptions = ModelOptions(wings=False)
+    species: str | Path | Morphology | None = None
+    model: ModelOptions = ModelOptions()
     cutoff_hz: float | None = None
     stiffness: str | float = "firm"
     integrator: str | None = None
@@ -213,6 +218,7 @@ class GroundOptions:
     t_end_s: float | None = None
     friction: str = "paper"
     mu: float = 1.0
+    species_dirs: tuple[str | Path, ...] = ()
 
     def __post_init__(self) -> None:
         from ..dynamics.contact import STIFFNESS_PRESETS_N_PER_M
@@ -238,6 +244,7 @@ class GroundOptions:
             if value is not None:
                 check(value, option)
         positive(self.joint_damping_ratio, "joint_damping_ratio")
+        object.__setattr__(self, "species_dirs", as_dirs(self.species_dirs))
         for value, option, check in ((self.joint_stiffness, "--joint-stiffness", positive),
                                      (self.joint_damping, "--joint-damping", non_negative)):
             for v in (value.values() if isinstance(value, dict) else
@@ -264,22 +271,27 @@ class GroundJob:
     toe_off_time_s: float | None
 
 
-def _named_for_the_cli(fn, *a, **kw):
-    """fn(*a, **kw), its errors naming the job's option instead of the API field."""
+def _named_for_the_options(fn, *a, **kw):
+    """fn(*a, **kw), its errors naming the GroundOptions field (:data:`FIELD_OF`) instead of
+    the simulation layer's parameter."""
     from ..errors import InputError, UnknownNameError
 
     try:
         return fn(*a, **kw)
-    except UnknownNameError as err:  # a joint name in --joint-stiffness / --joint-damping
+    except UnknownNameError as err:  # a joint name in joint_stiffness / joint_damping
         kind = err.kind
-        for field, option in CLI_OPTION_OF.items():
-            kind = kind.replace(f"'{field}'", option)
+        for name, fld in FIELD_OF.items():
+            kind = kind.replace(f"'{name}'", f"'{fld}'")
         raise UnknownNameError(kind, err.name, err.valid) from err
     except InputError as err:
-        if err.field not in CLI_OPTION_OF:
+        if err.field not in FIELD_OF:
             raise
         message = str(err).split(": ", 1)[-1]
-        raise InputError(message, field=CLI_OPTION_OF[err.field], value=err.value) from err
+        raise InputError(message, field=FIELD_OF[err.field], value=err.value) from err
+
+
+def _has_wings(bird: BirdModel) -> bool:
+    return any(name.endswith("_shoulder_elevation") for name in bird.joint_names)
 
 
 def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=None) -> GroundJob:
@@ -291,17 +303,25 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
     from ..errors import InputError
 
     opts = options.model
-    if bird is None:
-        bird = job_bird(options.species, opts)
     trial = None
+    wings_reason = "motion given"
     if motion is None:
-        trial = job_trial("ground", options.kinematics, bird, wings=opts.wings,
-                          cutoff_hz=options.cutoff_hz)
-        if opts.wings and not trial.has_wings:
-            raise InputError("the trial has no wing motion (wing columns or x_wing_* metadata); "
-                             "drop --wings (and --aero) or use a trial with wing motion",
-                             source=str(trial.path), field="--wings")
+        inputs = job_model("ground", options.kinematics,
+                           bird.morphology if bird is not None else options.species,
+                           opts if bird is None else replace(opts, wings=_has_wings(bird)),
+                           cutoff_hz=options.cutoff_hz, species_dirs=options.species_dirs)
+        trial, opts, wings_reason = inputs.trial, inputs.model, inputs.wings_reason
+        bird = inputs.bird if bird is None else bird
         motion = trial.motion
+    elif bird is None:
+        if options.species is None:
+            raise InputError("a motion given without a kinematics file names no species: give "
+                             "the species (a name, TOML path or Morphology) or the bird",
+                             field="species")
+        opts = replace(opts, wings=bool(opts.wings))
+        bird = job_bird(options.species, opts, species_dirs=options.species_dirs)
+    else:
+        opts = replace(opts, wings=_has_wings(bird))
     span = (options.t_end_s or motion.t_end) - motion.t_start
     work_bound(span / options.dt_s, MAX_STEPS, "integration steps", "--dt",
                f"use a coarser --dt or a kinematics file spanning less time (it spans {span:g} s)")
@@ -310,12 +330,12 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
                  str(trial.path) if trial is not None else "motion")
     if opts.foot == "rigid" and (options.foot_stiffness is not None
                                  or options.foot_damping is not None):
-        raise InputError("--foot-stiffness and --foot-damping need --foot articulated",
-                         field="--foot")
+        raise InputError("--foot-stiffness and --foot-damping (foot_stiffness, foot_damping) "
+                         "need --foot articulated (foot='articulated')", field="foot")
     foot_k = (FOOT_DEFAULT_STIFFNESS_N_M_PER_RAD if options.foot_stiffness is None
               else options.foot_stiffness)
     foot_c = FOOT_DEFAULT_DAMPING_N_M_S_PER_RAD if options.foot_damping is None else options.foot_damping
-    extra = _named_for_the_cli(simulation_options, options.actuation,
+    extra = _named_for_the_options(simulation_options, options.actuation,
                                joint_stiffness=options.joint_stiffness,
                                joint_damping=options.joint_damping,
                                joint_damping_ratio=options.joint_damping_ratio,
@@ -326,7 +346,9 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
         from ..dynamics.aero import WingAeroParams
 
         if not opts.wings:
-            raise InputError("--aero needs --wings (and a trial with wing motion)", field="--aero")
+            raise InputError(f"aerodynamics needs the wings (--wings, wings=True) and a trial "
+                             f"with wing motion, but the model has none ({wings_reason})",
+                             source=str(trial.path) if trial is not None else None, field="aero")
         aero = WingAeroParams()
     settings = SimulationSettings(integrator=options.resolved_integrator(), dt_s=options.dt_s,
                                   t_end_s=options.t_end_s)
@@ -335,8 +357,8 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
     if (options.friction, options.mu) != ("paper", 1.0):
         from ..dynamics.contact import ground_contact
 
-        contact = _named_for_the_cli(ground_contact, k, options.friction, options.mu)
-    result = _named_for_the_cli(run_ground, bird, motion, contact, settings, aero=aero, **extra)
+        contact = _named_for_the_options(ground_contact, k, options.friction, options.mu)
+    result = _named_for_the_options(run_ground, bird, motion, contact, settings, aero=aero, **extra)
     act = extra.get("actuation")
     toe_off = trial.toe_off_time_s if trial is not None else None
     info = {"job": "ground", "species": bird.morphology.name,
@@ -347,7 +369,7 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
                                   "joint_stiffness_n_m_per_rad": options.joint_stiffness,
                                   "joint_damping_n_m_s_per_rad": options.joint_damping,
                                   "feedforward": bool(options.feedforward)},
-            "foot": opts.foot,
+            "wings": opts.wings, "wings_reason": wings_reason, "foot": opts.foot,
             "foot_options": ({"stiffness_n_m_per_rad": foot_k, "damping_n_m_s_per_rad": foot_c}
                              if opts.foot != "rigid" else None),
             "aero": aero is not None,
@@ -357,5 +379,5 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
                    if result.simulation.contact.friction == "coulomb" else None),
             "experimental_toe_off_time_s": toe_off, "model_options": opts.to_dict(),
             "allow_implausible": bird.morphology.allow_implausible,
-            **result.summary}
+            "morphology": bird.morphology.to_dict(), **result.summary}
     return GroundJob(options=options, info=info, result=result, toe_off_time_s=toe_off)

@@ -12,36 +12,47 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from .._checks import finite, in_range
+from ..conventions import ALL_WING_JOINTS
 from ..errors import InputError, UnknownNameError
-from ..kinematics.trials import DEFAULT_SPECIES, DEFAULT_TRIALS, Trial, load_trial
+from ..kinematics.csv_file import read_kinematics
+from ..kinematics.trials import (
+    DEFAULT_SPECIES,
+    DEFAULT_TRIALS,
+    NO_WING_MOTION,
+    Trial,
+    file_species,
+    load_trial,
+    trial_from_file,
+    trial_path,
+    wing_motion_of,
+)
 from ..model.bird import BirdModel, load_bird
 from ..model.morphology import Morphology, load_species
-from ..model.urdf import FOOT_MODELS
+from ..model.species_search import check_file_species, resolve_species_path
+from ..model.urdf import FOOT_MODELS, ModelVariant
 
 
 @dataclass(frozen=True)
-class ModelOptions:
-    """How the bird model is built (see :func:`avianid.model.bird.load_bird`).
+class ModelOptions(ModelVariant):
+    """How the bird model is built: a :class:`avianid.model.urdf.ModelVariant` (wings,
+    massive_legs, slenderness, cog_shift_m, foot) plus the job's own choices.
 
-    wings: include the wings.
-    massive_legs: leg segments carry mass (the paper's model: massless legs).
-    slenderness: body spheroid length / width [-]; None: the species value.
-    cog_shift_m: body CoG shifted forward along the body axis [m].
-    foot: "rigid" (the paper's single segment) or "articulated".
+    wings: True (the wings; the trial must drive them), False (the wingless model), or None
+        (the default): by the data, wings exactly when the kinematics file has wing motion
+        (every wing column, or the x_wing_* metadata of the sinusoidal wing model).
     allow_implausible: accept a morphology outside the plausible bird ranges
         (:data:`avianid.model.morphology.PLAUSIBLE`); recorded in ``run.json``.
     """
 
-    wings: bool = True
-    massive_legs: bool = False
-    slenderness: float | None = None
-    cog_shift_m: float = 0.0
-    foot: str = "rigid"
+    wings: bool | None = None
     allow_implausible: bool = False
 
     def __post_init__(self) -> None:
         if self.foot not in FOOT_MODELS:
             raise UnknownNameError("foot model", str(self.foot), FOOT_MODELS)
+        if self.wings is not None and not isinstance(self.wings, bool):
+            raise InputError(f"must be true, false or None (by the data), got {self.wings!r}",
+                             field="wings", value=self.wings)
         finite(self.cog_shift_m, "--cog-shift (cog_shift_m)")
         if not self.allow_implausible:
             in_range(self.cog_shift_m, "--cog-shift (cog_shift_m)", -0.5, 0.5, unit="m",
@@ -53,6 +64,17 @@ class ModelOptions:
                          "--allow-implausible)")
         elif self.slenderness is not None:
             finite(self.slenderness, "--slenderness (slenderness)")
+        super().__post_init__()
+
+    @property
+    def variant(self) -> ModelVariant:
+        """The model variant these options build (``wings`` must be decided)."""
+        if self.wings is None:
+            raise InputError("the wings are decided by the data: resolve them first "
+                             "(avianid.jobs.inputs.job_model)", field="wings")
+        return ModelVariant(wings=self.wings, massive_legs=self.massive_legs,
+                            slenderness=self.slenderness, cog_shift_m=self.cog_shift_m,
+                            foot=self.foot)
 
     def to_dict(self) -> dict:
         """The ``model_options`` of a result's ``run.json``."""
@@ -68,16 +90,100 @@ class ModelOptions:
         return cls(**d)
 
 
-def job_bird(species: str | Path | Morphology, model: ModelOptions) -> BirdModel:
-    """The ground-kind model of ``species`` (bundled name, TOML path or a Morphology) that
-    every job runs on (the perch job holds its root at the perch)."""
-    options = model.to_dict()
-    allow = options.pop("allow_implausible")
+def as_dirs(dirs) -> tuple:
+    """``species_dirs`` as a tuple (one directory given alone counts as one)."""
+    return (dirs,) if isinstance(dirs, str | Path) else tuple(dirs or ())
+
+
+def job_bird(species: str | Path | Morphology, model: ModelOptions, *,
+             species_dirs=None) -> BirdModel:
+    """The ground-kind model of ``species`` (species name, TOML path or a Morphology) that
+    every job runs on (the perch job holds its root at the perch); ``model.wings`` None
+    counts as True here (:func:`job_model` decides it by the data).  ``species_dirs``: more
+    directories to find a species name in (:mod:`avianid.model.species_search`)."""
+    if model.wings is None:
+        model = replace(model, wings=True)
+    variant = model.variant
     if not isinstance(species, Morphology):
-        species = load_species(species, allow_implausible=allow)
-    elif allow and not species.allow_implausible:
+        species = load_species(species, allow_implausible=model.allow_implausible,
+                               species_dirs=species_dirs)
+    elif model.allow_implausible and not species.allow_implausible:
         species = replace(species, allow_implausible=True)
-    return load_bird(species, "ground", **options)
+    return load_bird(species, "ground", wings=variant.wings, massive_legs=variant.massive_legs,
+                     slenderness=variant.slenderness, cog_shift_m=variant.cog_shift_m,
+                     foot=variant.foot)
+
+
+def job_morphology(species: str | Path | Morphology | None, kinematics: str | Path, *,
+                   allow_implausible: bool = False, species_dirs=()) -> Morphology:
+    """The species a job runs: ``species`` (name among the bundled species and
+    ``species_dirs``, TOML path, or a Morphology) checked against the kinematics file's
+    ``species`` metadata, or (``species`` None) the species that metadata names.  Never a
+    default: no match, a disagreement or an ambiguous name is an InputError naming the file."""
+    path = trial_path(kinematics)
+    said = file_species(path)
+    if isinstance(species, Morphology):
+        morph = species
+    else:
+        where = resolve_species_path(species, said, source=str(path), dirs=species_dirs)
+        morph = load_species(where, allow_implausible=allow_implausible)
+    check_file_species(said, morph, source=str(path), dirs=species_dirs)
+    return morph
+
+
+def job_wings(requested: bool | None, trial_file, source: str) -> tuple[bool, str]:
+    """(wings, why): the wings a job models for a kinematics file (``requested`` as
+    :class:`ModelOptions`'s ``wings``).  ``wings=True`` on a file without wing motion is an
+    InputError naming the file and the missing wing columns."""
+    where, missing = wing_motion_of(trial_file)
+    has = {"columns": "the kinematics file gives every wing column",
+           "metadata": "the kinematics file's x_wing_* metadata give the sinusoidal wing motion"}
+    if requested is False:
+        return False, "the wingless model asked for (--no-wings, wings=False)" + (
+            f"; {has[where]}, unused" if where else "")
+    if where is not None:
+        return True, has[where] + ("" if requested is None else " (--wings, wings=True)")
+    partial = len(missing) < len(ALL_WING_JOINTS)
+    if requested:
+        lack = (f"only some wing columns: missing {', '.join(missing)}" if partial else
+                f"no wing columns (the wing model needs all {len(missing)}: "
+                f"{', '.join(missing)}) and no x_wing_* metadata")
+        raise InputError(f"the wings need wing motion, but the file has {lack}; run the "
+                         "wingless model with --no-wings (wings=False in the API), or add the "
+                         "wing columns or the x_wing_* metadata", source=source, field="wings",
+                         value=True)
+    lack = (f"only some wing columns (missing {', '.join(missing)})" if partial else
+            NO_WING_MOTION)
+    return False, f"by the data: the kinematics file has {lack}"
+
+
+@dataclass(frozen=True)
+class JobInputs:
+    """What :func:`job_model` gives: the model, the trial, the model options with the
+    wings decided, and why the wings are (not) modelled."""
+
+    bird: BirdModel
+    trial: Trial
+    model: ModelOptions
+    wings_reason: str
+
+
+def job_model(job: str, kinematics: str | Path | None, species, model: ModelOptions, *,
+              cutoff_hz: float | None, species_dirs=()) -> JobInputs:
+    """The job's species (:func:`job_morphology`), wings (:func:`job_wings`), model and trial
+    (read with the model's joint limits)."""
+    path = trial_path(kinematics or DEFAULT_TRIALS[job])
+    morph = job_morphology(species, path, allow_implausible=model.allow_implausible,
+                           species_dirs=species_dirs)
+    first = replace(model, wings=model.wings is not False)
+    bird = job_bird(morph, first)
+    kf = read_kinematics(path, limits=bird.joint_limits())
+    wings, why = job_wings(model.wings, kf, str(path))
+    resolved = replace(model, wings=wings)
+    if wings != first.wings:
+        bird = job_bird(morph, resolved)
+    trial = trial_from_file(path, kf, wings=wings, cutoff_hz=cutoff_hz)
+    return JobInputs(bird=bird, trial=trial, model=resolved, wings_reason=why)
 
 
 def job_trial(job: str, kinematics: str | Path | None, bird: BirdModel, *, wings: bool,
@@ -88,7 +194,8 @@ def job_trial(job: str, kinematics: str | Path | None, bird: BirdModel, *, wings
                       cutoff_hz=cutoff_hz)
 
 
-__all__ = ["DEFAULT_SPECIES", "DEFAULT_TRIALS", "ModelOptions", "job_bird", "job_trial"]
+__all__ = ["DEFAULT_SPECIES", "DEFAULT_TRIALS", "JobInputs", "ModelOptions", "job_bird",
+           "job_model", "job_morphology", "job_trial", "job_wings"]
 
 
 #: How far [m] a leg joint may dip below the support line before the motion is refused.

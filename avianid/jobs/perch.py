@@ -24,7 +24,7 @@ from ..dynamics.inverse import Reactions, support_reactions
 from ..errors import InputError
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
-from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
+from .inputs import ModelOptions, as_dirs, check_motion, job_bird, job_model
 
 MAX_SAMPLES = 200_000
 """Most inverse-dynamics samples one perch job computes (refused up front past it)."""
@@ -134,8 +134,12 @@ class PerchOptions:
     """One perch job.
 
     kinematics: bundled trial name or kinematics file; None: the bundled dove trial.
-    species: bundled species name, TOML path, or a :class:`avianid.model.morphology.Morphology`.
-    model: how the bird model is built.
+    species: None (the default): the species the kinematics file's ``species`` metadata
+        names; else a species name (bundled or in ``species_dirs``), a TOML path, or a
+        :class:`avianid.model.morphology.Morphology`, which the file's species must match.
+    species_dirs: more directories of species TOMLs (besides the bundled ones and
+        ``AVIANID_SPECIES_PATH``'s).
+    model: how the bird model is built (``wings`` None: by the data).
     cutoff_hz: smoothing cut-off for 'sampling: dense' kinematics [Hz].
     toe_off_time_s: toe-off time T [s]; None: the file's ``toe_off_time_s``.
     sample_step_s: time step of the inverse dynamics [s].
@@ -144,13 +148,14 @@ class PerchOptions:
     """
 
     kinematics: str | Path | None = None
-    species: str | Path | Morphology = DEFAULT_SPECIES["perch"]
+    species: str | Path | Morphology | None = None
     model: ModelOptions = ModelOptions()
     cutoff_hz: float | None = None
     toe_off_time_s: float | None = None
     sample_step_s: float = 1e-3
     aero: bool = False
     compare_without_wings: bool = True
+    species_dirs: tuple[str | Path, ...] = ()
 
     def __post_init__(self) -> None:
         in_range(self.sample_step_s, "--sample-step (sample_step_s)", 1e-6, 0.05, unit="s",
@@ -159,6 +164,7 @@ class PerchOptions:
             positive(self.toe_off_time_s, "--toe-off-time (toe_off_time_s)")
         if self.cutoff_hz is not None:
             positive(self.cutoff_hz, "--cutoff-hz (cutoff_hz)")
+        object.__setattr__(self, "species_dirs", as_dirs(self.species_dirs))
 
 
 @dataclass(frozen=True)
@@ -174,13 +180,13 @@ class PerchJob:
 
 def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     """Run one perch job: model, trial, inverse dynamics, windows, summary."""
-    opts = options.model
+    inputs = job_model("perch", options.kinematics, options.species, options.model,
+                       cutoff_hz=options.cutoff_hz, species_dirs=options.species_dirs)
+    bird, trial, opts = inputs.bird, inputs.trial, inputs.model
     if options.aero and not opts.wings:
-        raise InputError("aerodynamics needs the wings: drop --no-wings (or --aero)",
-                         field="--aero")
-    bird = job_bird(options.species, opts)
-    trial = job_trial("perch", options.kinematics, bird, wings=opts.wings,
-                      cutoff_hz=options.cutoff_hz)
+        raise InputError(f"aerodynamics needs the wings (and a trial with wing motion), but "
+                         f"the model has none ({inputs.wings_reason}); drop the aero option",
+                         source=str(trial.path), field="aero")
     T = options.toe_off_time_s if options.toe_off_time_s is not None else trial.toe_off_time_s
     if not T:
         raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
@@ -205,13 +211,15 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     result = run_perch(bird, traj, T, aero=aero)
     no_wings = None
     if opts.wings and options.compare_without_wings:
-        bird_nw = job_bird(options.species, replace(opts, wings=False))
+        bird_nw = job_bird(bird.morphology, replace(opts, wings=False))
         no_wings = run_perch(bird_nw, traj, T)
     s = dict(result.summary)
     info = {"job": "perch", "species": bird.morphology.name, "kinematics": str(trial.path),
             "reconstructed": trial.reconstructed, "wings": opts.wings,
+            "wings_reason": inputs.wings_reason,
             "aero": aero is not None, "model_options": opts.to_dict(),
-            "allow_implausible": bird.morphology.allow_implausible, **s}
+            "allow_implausible": bird.morphology.allow_implausible,
+            "morphology": bird.morphology.to_dict(), **s}
     if no_wings is not None:
         sn = no_wings.summary
         info["without_wings"] = sn

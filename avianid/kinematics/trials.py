@@ -29,6 +29,34 @@ DEFAULT_TRIALS = {"perch": "diamond_dove_perch", "ground": "guinea_fowl_ground"}
 """The bundled trial each job runs when no file is given."""
 
 DEFAULT_SPECIES = {"perch": "diamond_dove", "ground": "guinea_fowl"}
+"""The species the bundled trials name (their ``species`` metadata picks them; the jobs
+never fall back to these)."""
+
+NO_WING_MOTION = "no wing columns and no x_wing_* metadata"
+
+
+def file_species(name_or_path: str | Path) -> str | None:
+    """The ``species`` metadata of a kinematics file (None when it has none), read from its
+    metadata block only: the species picks the model before the file is read in full."""
+    from ._tables import _read_lines, _read_metadata
+
+    source, lines = _read_lines(trial_path(name_or_path))
+    raw, _ = _read_metadata(lines, source)
+    value = raw.get("species")
+    return None if value is None else str(value[0]).strip()
+
+
+def wing_motion_of(kf: KinematicsFile) -> tuple[str | None, tuple[str, ...]]:
+    """(where a file's wing motion comes from, the wing columns it lacks): "columns" (every
+    wing joint a column), "metadata" (the x_wing_* sinusoidal model) or None, and the
+    wing joints missing from its columns."""
+    present = [c for c in ALL_WING_JOINTS if c in kf.columns]
+    missing = tuple(c for c in ALL_WING_JOINTS if c not in kf.columns)
+    if present and not missing:
+        return "columns", missing
+    if not present and any(k.startswith("x_wing_") for k in kf.metadata.extras):
+        return "metadata", missing
+    return None, missing
 
 
 def bundled_trials() -> list[str]:
@@ -116,7 +144,13 @@ def load_trial(name_or_path: str | Path, *, wings: bool = True, limits=None,
                cutoff_hz: float | None = None) -> Trial:
     """Read a trial; ``wings=False`` drops any wing motion (for wingless models)."""
     path = trial_path(name_or_path)
-    kf = read_kinematics(path, limits=limits)
+    return trial_from_file(path, read_kinematics(path, limits=limits), wings=wings,
+                           cutoff_hz=cutoff_hz)
+
+
+def trial_from_file(path: Path, kf: KinematicsFile, *, wings: bool = True,
+                    cutoff_hz: float | None = None) -> Trial:
+    """The trial of an already read kinematics file ``kf`` (see :func:`load_trial`)."""
     motion = kf.motion(cutoff_hz=cutoff_hz)
     has_wing_columns = any(c in ALL_WING_JOINTS for c in kf.columns)
     params = _wing_params(kf.metadata.extras, str(path))

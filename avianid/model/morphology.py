@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import re
 import sys
-from dataclasses import dataclass, field, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 from pathlib import Path
 
 from ..errors import MorphologyError, UnknownNameError
@@ -113,6 +113,11 @@ class Morphology:
     tarsometatarsus, foot (used by the massive-legs variant only)."""
     sources: dict[str, str] = field(default_factory=dict, compare=False)
     path: str | None = field(default=None, compare=False)
+    common_name: str = field(default="", compare=False)
+    toml_values: dict[str, float] = field(default_factory=dict, compare=False)
+    """The species TOML's values as read ("section.key" -> value, units as the schema's);
+    emptied when the morphology is changed after reading (:meth:`scaled`,
+    :meth:`with_slenderness`)."""
     allow_implausible: bool = False
     """Accept values outside :data:`PLAUSIBLE` (a TOML's ``allow_implausible = true`` or the
     jobs' ``allow_implausible`` option); recorded in a job's ``run.json``."""
@@ -191,7 +196,7 @@ class Morphology:
 
     def with_slenderness(self, slenderness: float) -> Morphology:
         """Same bird, body spheroid of another slenderness (same cross-section)."""
-        return replace(self, slenderness=float(slenderness))
+        return replace(self, slenderness=float(slenderness), toml_values={})
 
     def scaled(self, *, length: float = 1.0, mass: float = 1.0) -> Morphology:
         """Geometric scaling: lengths x ``length``, masses x ``mass`` (frontal area x length^2)."""
@@ -207,7 +212,41 @@ class Morphology:
             frontal_area_m2=self.frontal_area_m2 * L * L, wing_mass_kg=self.wing_mass_kg * mass,
             wing_length_m=self.wing_length_m * L,
             shoulder_from_cog_m=tuple(c * L for c in self.shoulder_from_cog_m),
+            toml_values={},
         )
+
+    # ---- the record a result embeds ------------------------------------------------------
+    def to_dict(self) -> dict:
+        """Every field, JSON-ready (tuples as lists): what a result's ``run.json`` embeds so
+        that the model can be rebuilt without the TOML (:meth:`from_dict`)."""
+        out = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            out[f.name] = list(v) if isinstance(v, tuple) else (dict(v) if isinstance(v, dict) else v)
+        out["toml_units"] = {f"{s}.{k}": unit for s, k, unit, _ in _SCHEMA}
+        return out
+
+    @classmethod
+    def from_dict(cls, d: dict, *, source: str = "morphology") -> Morphology:
+        """The morphology :meth:`to_dict` wrote (validated again, as from a TOML)."""
+        if not isinstance(d, dict):
+            raise MorphologyError("expected an object", source=source, value=d)
+        known = {f.name for f in fields(cls)}
+        d = {k: v for k, v in d.items() if k != "toml_units"}
+        unknown = sorted(set(d) - known)
+        missing = sorted(f.name for f in fields(cls) if f.name not in d
+                         and f.default is MISSING and f.default_factory is MISSING)
+        if unknown or missing:
+            raise MorphologyError(f"unknown field(s) {unknown}, missing field(s) {missing}",
+                                  source=source, field=(unknown or missing)[0])
+        kw = dict(d)
+        for name in ("cog_from_hip_m", "wing_segment_fractions", "shoulder_from_cog_m"):
+            if isinstance(kw.get(name), list):
+                kw[name] = tuple(kw[name])
+        try:
+            return cls(**kw)
+        except TypeError as err:
+            raise MorphologyError(f"invalid morphology record ({err})", source=source) from err
 
 
 def available_species(species_dir: Path = SPECIES_DIR) -> list[str]:
@@ -229,14 +268,25 @@ def check_species_name(name: str, source: str | None = None) -> str:
 
 
 def load_species(name_or_path: str | Path, species_dir: Path = SPECIES_DIR, *,
-                 allow_implausible: bool = False) -> Morphology:
-    """Load a bundled species by name, or any species file by path (``allow_implausible``:
-    accept values outside :data:`PLAUSIBLE`, as the TOML key does)."""
+                 allow_implausible: bool = False, species_dirs=None) -> Morphology:
+    """Load a species by name, or any species file by path (``allow_implausible``: accept
+    values outside :data:`PLAUSIBLE`, as the TOML key does).
+
+    A name is looked up in ``species_dir`` (the bundled species) by file name; with
+    ``species_dirs`` (a sequence of directories, may be empty) it is looked up by any of its
+    names among the bundled species, those directories and the ``AVIANID_SPECIES_PATH``
+    ones (:func:`avianid.model.species_search.find_species`).
+    """
     p = Path(name_or_path)
     if p.suffix != ".toml":
-        p = Path(species_dir) / f"{name_or_path}.toml"
-        if "/" in str(name_or_path) or not path_exists(p):
-            raise UnknownNameError("species", str(name_or_path), available_species(species_dir))
+        if species_dirs is not None:
+            from .species_search import find_species
+
+            p = find_species(str(name_or_path), species_dirs, source="species")
+        else:
+            p = Path(species_dir) / f"{name_or_path}.toml"
+            if "/" in str(name_or_path) or not path_exists(p):
+                raise UnknownNameError("species", str(name_or_path), available_species(species_dir))
     return morphology_from_toml(p, allow_implausible=allow_implausible)
 
 
@@ -303,14 +353,14 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
                               "--allow-implausible)", source=src, field="mass.total", value=m)
     v = lambda s, k: values[(s, k)]  # noqa: E731
     try:
-        return _morphology(name, meta, m, v, sources, src, allow or allow_implausible)
+        return _morphology(name, meta, m, v, sources, src, allow or allow_implausible, values)
     except OverflowError:
         raise MorphologyError("a mass-scaling law overflows (mass^exponent is too large); "
                               "check mass.total and the wing/body exponents", source=src,
                               field="mass.total", value=m) from None
 
 
-def _morphology(name, meta, m, v, sources, src, allow) -> Morphology:
+def _morphology(name, meta, m, v, sources, src, allow, values) -> Morphology:
     return Morphology(
         name=name,
         scientific_name=str(meta.get("scientific_name", "")),
@@ -334,4 +384,6 @@ def _morphology(name, meta, m, v, sources, src, allow) -> Morphology:
         sources=sources,
         path=src,
         allow_implausible=allow,
+        common_name=str(meta.get("common_name", "")),
+        toml_values={f"{s}.{k}": x for (s, k), x in values.items()},
     )
