@@ -42,9 +42,10 @@ def test_ground_job_pd_runs_on_the_adaptive_integrator():
 
 
 def test_perch_aero_without_wings_is_an_error_naming_aero():
+    """The job layer names the API field, the CLI the option."""
     with pytest.raises(InputError) as err:
         perch_job(PerchOptions(aero=True, model=ModelOptions(wings=False)))
-    assert err.value.field == "--aero"
+    assert err.value.field == "aero"
     r = run_cli("perch", "--aero", "--no-wings")
     assert r.returncode == 2 and "--aero" in r.stderr
 

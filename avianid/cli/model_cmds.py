@@ -11,7 +11,7 @@ def _cmd_info(args) -> int:
     from ..jobs.model_info import model_info
     from ..jobs.summaries import format_model_info
 
-    info = model_info(args.species)
+    info = model_info(args.species, species_dirs=tuple(args.species_dir or ()))
     if args.json:
         print_json(info)
         return 0
@@ -63,7 +63,13 @@ def _cmd_stability_map(args) -> int:
 
 def add_parsers(sub) -> None:
     s = sub.add_parser("info", help="print a species' model: joints, DOFs, masses, lengths")
-    s.add_argument("--species", default="guinea_fowl", help="bundled name or path to a TOML")
+    s.add_argument("--species", default="guinea_fowl", metavar="NAME|PATH",
+                   help="a species name (binomial, common name or TOML file name, among the "
+                   "bundled species and --species-dir) or a species TOML path (default: "
+                   "guinea_fowl)")
+    s.add_argument("--species-dir", action="append", default=[], metavar="DIR",
+                   help="a directory of species TOMLs to search too (repeatable; also "
+                   "AVIANID_SPECIES_PATH)")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_info)
 

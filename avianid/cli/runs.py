@@ -6,11 +6,37 @@ import argparse
 
 from ._common import FORCE_HELP, NON_NEGATIVE, POSITIVE, figures, number, output, print_json
 
+# The job options' field names -> the command-line options that set them: the job layer's
+# errors name the field, the CLI's name the option (:func:`named_for_the_cli`).
+OPTION_OF_FIELD = {"joint_stiffness": "--joint-stiffness", "joint_damping": "--joint-damping",
+                   "actuation": "--actuation", "foot_stiffness": "--foot-stiffness",
+                   "foot_damping": "--foot-damping", "mu": "--mu", "friction": "--friction",
+                   "foot": "--foot", "aero": "--aero", "wings": "--wings",
+                   "species_dirs": "--species-dir"}
+
+
+def named_for_the_cli(err):
+    """``err`` (an avianid error from the job layer) naming the command-line option instead
+    of the job option's field (:data:`OPTION_OF_FIELD`); other errors as they are."""
+    from ..errors import InputError, UnknownNameError
+
+    if isinstance(err, UnknownNameError):
+        kind = err.kind
+        for fld, option in OPTION_OF_FIELD.items():
+            kind = kind.replace(f"'{fld}'", option)
+        return err if kind == err.kind else UnknownNameError(kind, err.name, err.valid)
+    if not isinstance(err, InputError) or err.field not in OPTION_OF_FIELD:
+        return err
+    prefix = str(InputError("", source=err.source, field=err.field, row=err.row))
+    message = str(err)[len(prefix):] if str(err).startswith(prefix) else str(err)
+    return InputError(message, source=err.source, field=OPTION_OF_FIELD[err.field],
+                      row=err.row, value=err.value)
+
 
 def _model_options(args):
     from ..jobs.inputs import ModelOptions
 
-    return ModelOptions(wings=not getattr(args, "no_wings", False),
+    return ModelOptions(wings=getattr(args, "wings", None),
                         massive_legs=getattr(args, "massive_legs", False),
                         slenderness=getattr(args, "slenderness", None),
                         cog_shift_m=getattr(args, "cog_shift", 0.0) or 0.0,
@@ -23,16 +49,24 @@ def perch_options(args):
     from ..jobs.perch import PerchOptions
 
     return PerchOptions(kinematics=args.kinematics, species=args.species, model=_model_options(args),
+                        species_dirs=tuple(args.species_dir or ()),
                         cutoff_hz=args.cutoff_hz, toe_off_time_s=args.toe_off_time,
                         sample_step_s=args.sample_step, aero=bool(args.aero))
 
 
 def _run_and_print(args, options, summary) -> int:
     """Run one perch or ground job (``--out`` checked first) and print its JSON or summary."""
+    from ..errors import AvianidError
     from ..jobs.run import run_job
 
     output(args, "--out", directory=True)
-    info = run_job(options, out=args.out, figures=figures, force=args.force).info
+    try:
+        info = run_job(options, out=args.out, figures=figures, force=args.force).info
+    except AvianidError as err:
+        mapped = named_for_the_cli(err)
+        if mapped is err:
+            raise
+        raise mapped from err
     if args.json:
         print_json(info)
         return 0
@@ -90,7 +124,7 @@ def ground_options(args, stiffness=None):
     from ..jobs.ground import GroundOptions
 
     return GroundOptions(kinematics=args.kinematics, species=args.species, model=_model_options(args),
-                         cutoff_hz=args.cutoff_hz,
+                         species_dirs=tuple(args.species_dir or ()), cutoff_hz=args.cutoff_hz,
                          stiffness=args.stiffness if stiffness is None else stiffness,
                          integrator=args.integrator, dt_s=args.dt, actuation=args.actuation,
                          joint_stiffness=args.joint_stiffness, joint_damping=args.joint_damping,
@@ -107,13 +141,29 @@ def _cmd_ground(args) -> int:
 
 def add_trial_args(s, job) -> None:
     """The options perch and ground share: the trial, the species and the model."""
+    import os
+
     from ..kinematics.trials import DEFAULT_SPECIES, DEFAULT_TRIALS
+    from ..model.species_search import SPECIES_PATH_ENV
 
     s.add_argument("kinematics", nargs="?", default=None,
                    help=f"kinematics file (default: the bundled {DEFAULT_TRIALS[job]} "
                    "trial, a reconstruction)")
-    s.add_argument("--species", default=DEFAULT_SPECIES[job],
-                   help="bundled species name or path to a species TOML")
+    s.add_argument("--species", default=None, metavar="NAME|PATH",
+                   help="the species model: a name (binomial, common name or TOML file name, "
+                   "among the bundled species and --species-dir) or a species TOML path "
+                   f"(default: the one the kinematics file's 'species' names; the bundled "
+                   f"trial's is {DEFAULT_SPECIES[job]}); the file's species must match it")
+    s.add_argument("--species-dir", action="append", default=[], metavar="DIR",
+                   help="a directory of species TOMLs to search too (repeatable; also "
+                   f"{SPECIES_PATH_ENV}, {os.pathsep!r}-separated)")
+    wings = s.add_mutually_exclusive_group()
+    wings.add_argument("--wings", dest="wings", action="store_const", const=True, default=None,
+                       help="model the wings (the file must have wing motion: every wing "
+                       "column, or x_wing_* metadata); default: by the data")
+    wings.add_argument("--no-wings", dest="wings", action="store_const", const=False,
+                       help="the wingless model (wing motion in the file unused); default: "
+                       "wings exactly when the file has wing motion")
     s.add_argument("--cutoff-hz", type=POSITIVE, default=None,
                    help="smoothing cut-off for 'sampling: dense' kinematics")
     s.add_argument("--massive-legs", action="store_true",
@@ -139,7 +189,6 @@ def add_parsers(sub) -> None:
     s = sub.add_parser("perch", help="perch take-off: gripping force and torque by inverse "
                        "dynamics, CoP, stability windows")
     add_trial_args(s, "perch")
-    s.add_argument("--no-wings", action="store_true", help="model without wings")
     s.add_argument("--aero", action="store_true",
                    help="add quasi-steady blade-element wing aerodynamics (still air)")
     s.add_argument("--toe-off-time", type=POSITIVE, default=None,
@@ -180,8 +229,6 @@ def add_parsers(sub) -> None:
                    help="articulated foot joints' stiffness [N m/rad] (default 4, assumed)")
     s.add_argument("--foot-damping", type=number(0.0), default=None,
                    help="articulated foot joints' damping [N m s/rad] (default 0.02, assumed)")
-    s.add_argument("--wings", dest="no_wings", action="store_false", default=True,
-                   help="include the wings (default: none, as the paper's guinea fowl)")
     s.add_argument("--aero", action="store_true",
                    help="with --wings: blade-element wing aerodynamics (still air) as external "
                    "forces (the trial needs wing motion: wing columns or x_wing_* metadata)")

@@ -8,14 +8,16 @@ from ..model.bird import load_bird
 from ..model.morphology import Morphology, load_species
 
 
-def model_info(species: str | Path | Morphology) -> dict:
+def model_info(species: str | Path | Morphology, *, species_dirs=()) -> dict:
     """A species' model summary (JSON-ready).
 
-    species: bundled species name, species TOML path, or a
-        :class:`avianid.model.morphology.Morphology`.
+    species: species name (any of its names, among the bundled species, ``species_dirs``
+        and ``AVIANID_SPECIES_PATH``'s; see :mod:`avianid.model.species_search`), species
+        TOML path, or a :class:`avianid.model.morphology.Morphology`.
     Lengths are in m, masses in kg, inertias in kg m^2 (about the body CoG, body axes).
     """
-    morph = species if isinstance(species, Morphology) else load_species(species)
+    morph = (species if isinstance(species, Morphology) else
+             load_species(species, species_dirs=tuple(species_dirs or ())))
     perch = load_bird(morph, "perch")
     ground = load_bird(morph, "ground")
     perch_nw = load_bird(morph, "perch", wings=False)
@@ -24,6 +26,7 @@ def model_info(species: str | Path | Morphology) -> dict:
     return {
         "species": morph.name,
         "scientific_name": morph.scientific_name,
+        "common_name": morph.common_name,
         "source_file": morph.path,
         "mass_kg": morph.mass_kg,
         "leg_length_max_m": morph.leg_length_max_m,

@@ -10,7 +10,8 @@
   in the leaf :mod:`avianid.viz`, above this layer).
 
 ``load_result(dir)`` reads it back, only when complete (with the marker): the info, the
-columns, the bird model rebuilt from the info's species and model options, and the replay.
+columns, the bird model rebuilt from the morphology and model options the info embeds
+(so a result replays anywhere, without the species TOML), and the replay.
 """
 
 from __future__ import annotations
@@ -124,7 +125,8 @@ class LoadedResult:
     path: the directory.
     info: ``run.json`` (the job's JSON summary; NaN and inf were written as null).
     columns: ``timeseries.csv``, column name -> (n,) array, in the file's order.
-    bird: the job's model rebuilt from ``info``'s species and ``model_options``.
+    bird: the job's model rebuilt from ``info``'s ``morphology`` (the species as the job
+        ran it; no TOML needed) and ``model_options``.
     replay: the replay rebuilt from the columns (:func:`avianid.jobs.replay.replay_from_columns`).
     """
 
@@ -163,6 +165,16 @@ def _read_info(path: Path) -> dict:
     return info
 
 
+def _morphology(info: dict, source: str):
+    """The result's morphology: the one ``run.json`` embeds (no TOML needed), or for a result
+    written before results embedded it, the species named."""
+    from ..model.morphology import Morphology
+
+    if "morphology" in info:
+        return Morphology.from_dict(info["morphology"], source=f"{source}: morphology")
+    return info["species"]
+
+
 def load_result(result_dir: str | Path) -> LoadedResult:
     """Read a result directory written by :func:`write_result` (``avianid perch|ground --out``).
 
@@ -190,8 +202,8 @@ def load_result(result_dir: str | Path) -> LoadedResult:
         if not p.is_file():
             raise InputError(_NOT_A_RESULT, source=str(p))
     info = _read_info(run)
-    bird = job_bird(info["species"], ModelOptions.from_dict(info["model_options"],
-                                                            source=str(run)))
+    bird = job_bird(_morphology(info, str(run)), ModelOptions.from_dict(info["model_options"],
+                                                                        source=str(run)))
     columns = read_csv_columns(ts)
     replay = replay_from_columns(bird, columns, label=_label(info), source=str(ts))
     return LoadedResult(path=d, info=info, columns=columns, bird=bird, replay=replay)

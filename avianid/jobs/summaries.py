@@ -7,6 +7,13 @@ def _when(x) -> str:
     return "none" if x is None else f"{x:.4f} s"
 
 
+def _wings_line(info: dict) -> str:
+    if "wings" not in info:
+        return "  wings: not recorded"
+    why = f" ({info['wings_reason']})" if info.get("wings_reason") else ""
+    return f"  wings: {'yes' if info['wings'] else 'no'}{why}"
+
+
 def format_model_info(info: dict) -> str:
     """``avianid info``'s text.
 
@@ -38,6 +45,7 @@ def format_perch(info: dict) -> str:
     add = lines.append
     tag = "RECONSTRUCTED kinematics" if info["reconstructed"] else "kinematics"
     add(f"perch take-off of {info['species']} ({tag}: {info['kinematics']})")
+    add(_wings_line(info))
     add(f"  toe-off time T = {info['toe_off_time_s']:g} s; figures over t/T <= "
         f"{info['valid_region_t_over_T']} (the perch model ignores toe disengagement)")
     add(f"  vertical force F_y/mg: min {info['min_vertical_force_over_weight']:.3f}, "
@@ -65,6 +73,7 @@ def format_ground(info: dict) -> str:
     tag = "RECONSTRUCTED kinematics" if info["reconstructed"] else "kinematics"
     add(f"ground take-off of {info['species']} on {info['stiffness']} ground "
         f"({info['stiffness_n_per_m']:g} N/m; {tag}: {info['kinematics']})")
+    add(_wings_line(info))
     if info["took_off"]:
         add(f"  take-off at {info['take_off_time_s']:.4f} s: speed "
             f"{info['take_off_speed_m_s']:.3f} m/s at {info['take_off_angle_deg']:.1f} deg; "

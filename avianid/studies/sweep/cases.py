@@ -29,13 +29,9 @@ from .parameters import PARAMETERS, _resolve_hook, kinematics_file
 
 CASE_FORMAT = "avianid-sweep-case/1"
 
-# The ground job names its options as the CLI spells them; a sweep case's error names the
-# spec key instead.
-_SPEC_KEY_OF_OPTION = {"--joint-stiffness": "joint_stiffness", "--joint-damping": "joint_damping",
-                       "--actuation": "actuation", "--foot": "foot",
-                       "--foot-stiffness": "foot_stiffness", "--foot-damping": "foot_damping",
-                       "--aero": "aerodynamics", "--wings": "wings", "--mu": "mu",
-                       "--friction": "friction"}
+# The ground job's errors name its option fields; the spec keys that differ from them (a
+# sweep case's error names the spec key).
+_SPEC_KEY_OF_FIELD = {"aero": "aerodynamics", "dt_s": "dt"}
 
 
 def _model_options(params: Mapping[str, Any]):
@@ -155,9 +151,11 @@ def ground_case_result(params: Mapping[str, Any]):
     try:
         job = ground_job(ground_options(params), motion=motion, bird=bird)
     except InputError as err:
-        if err.field not in _SPEC_KEY_OF_OPTION:
+        if err.field not in _SPEC_KEY_OF_FIELD:
             raise
-        raise InputError(str(err).split(": ", 1)[-1], field=_SPEC_KEY_OF_OPTION[err.field],
+        prefix = str(InputError("", source=err.source, field=err.field, row=err.row))
+        raise InputError(str(err)[len(prefix):], source=err.source,
+                         field=_SPEC_KEY_OF_FIELD[err.field], row=err.row,
                          value=err.value) from err
     return job.result.simulation
 

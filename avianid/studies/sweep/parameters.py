@@ -32,6 +32,19 @@ def kinematics_file(name: str) -> Path:
     return Path(name) if name.endswith((".csv", ".txt")) else KINEMATICS_DIR / f"{name}.csv"
 
 
+def species_value(name: str) -> str:
+    """The canonical value of a species name: a bundled species' file name, or the absolute
+    path of the TOML the name means among the ``AVIANID_SPECIES_PATH`` directories (by any
+    of its names, :func:`avianid.model.species_search.find_species`)."""
+    from ..._paths import SPECIES_DIR
+    from ...model.species_search import find_species
+
+    path = Path(name) if name.endswith(".toml") else find_species(name, source="species")
+    if path.parent.resolve() == Path(SPECIES_DIR).resolve():
+        return path.stem
+    return str(path.resolve())
+
+
 def available_kinematics() -> list[str]:
     """Names of the bundled trials (stems of ``data/kinematics/*.csv``)."""
     return sorted(p.stem for p in KINEMATICS_DIR.glob("*.csv"))
@@ -143,14 +156,12 @@ class Parameter:
                 raise bad(f"must be one of {', '.join(map(str, self.choices))}, got {value!r}")
             return value
         if kind == "species":
-            from ...model.morphology import available_species
-
             if value.endswith(".toml"):
                 return _existing_path(value, base_dir, bad)
-            if value not in available_species():
-                raise bad(f"unknown species {value!r}; bundled: "
-                          f"{', '.join(available_species())}, or give a path to a .toml")
-            return value
+            try:
+                return species_value(value)
+            except AvianidError as err:
+                raise bad(str(err)) from err
         # kinematics
         if value == SYNTHETIC:
             return value
@@ -167,7 +178,9 @@ class Parameter:
 _BOTH = ("perch", "ground")
 _PARAMETER_LIST = (
     Parameter("species", "species", _BOTH,
-              "bundled species name or path to a species TOML",
+              "species name (bundled or in AVIANID_SPECIES_PATH) or path to a species TOML; "
+              "default: the one the kinematics file's 'species' names (the synthetic "
+              "kinematics: the job's bundled species)",
               default={"perch": "diamond_dove", "ground": "guinea_fowl"}),
     Parameter("kinematics", "kinematics", _BOTH,
               f"joint kinematics: a bundled trial name, a .csv path, or '{SYNTHETIC}' (a "

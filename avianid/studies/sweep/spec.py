@@ -125,6 +125,36 @@ def _check_wing_columns(cases, source: str) -> None:
                              "wings = false", source=source, field="wings", value=True)
 
 
+def _resolve_species(points: list[dict], given: list[bool], source: str) -> None:
+    """Each case's species: where the spec sets none, the one its kinematics file's
+    ``species`` names (the job's bundled species for the synthetic kinematics); where it
+    sets one, checked against the file's (a disagreement is an error, never a silent
+    default)."""
+    from ...kinematics.trials import file_species
+    from ...model.morphology import load_species
+    from ...model.species_search import check_file_species, resolve_species_path
+    from .parameters import species_value
+
+    said: dict[str, str | None] = {}
+    checked: set[tuple[str, str]] = set()
+    for params, explicit in zip(points, given, strict=True):
+        kin = params["kinematics"]
+        if kin == SYNTHETIC:
+            continue
+        path = kinematics_file(kin)
+        if kin not in said:
+            said[kin] = file_species(path)
+        if not explicit:
+            where = resolve_species_path(None, said[kin], source=str(path))
+            params["species"] = species_value(str(where))
+        key = (kin, params["species"])
+        if key not in checked:
+            checked.add(key)
+            value = params["species"]
+            morph = load_species(value, species_dirs=())
+            check_file_species(said[kin], morph, source=str(path))
+
+
 def _resolve_integrators(job: str, points: list[dict]) -> None:
     """Fill in the ground job's own choice where a case leaves ``integrator`` unset."""
     if job != "ground":
@@ -306,6 +336,9 @@ def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
     points = [{**defaults, **base, **entries, **dict(zip(grid, point, strict=True))}
               for entries, _ in listed for point in product(*grid.values())]
     labels = [label for _, label in listed for _ in product(*grid.values())]
+    given = ["species" in base or "species" in grid or "species" in entries
+             for entries, _ in listed for _ in product(*grid.values())]
+    _resolve_species(points, given, source)
     _resolve_integrators(job, points)
     # Defaults that name files (the bundled trial) must exist too, before anything runs;
     # the files' contents enter the case ids.
