@@ -20,9 +20,11 @@ from avianid.cli import main
 GUINEA_FOWL = (SPECIES_DIR / "guinea_fowl.toml").read_text(encoding="utf-8")
 
 
-def kinematics_csv(rows, *, sampling="knots", extra="", unit="deg", toe_off=0.1):
-    """A relative-convention kinematics file: rows of (t, tmt, ankle, knee, hip)."""
-    head = (f"# species: test\n# convention: relative\n# angle_unit: {unit}\n"
+def kinematics_csv(rows, *, sampling="knots", extra="", unit="deg", toe_off=0.1,
+                   species="Numida meleagris"):
+    """A relative-convention kinematics file: rows of (t, tmt, ankle, knee, hip); its species
+    picks the model (the guinea fowl unless told)."""
+    head = (f"# species: {species}\n# convention: relative\n# angle_unit: {unit}\n"
             f"# provenance: measured\n# source: test\n# sampling: {sampling}\n"
             f"# toe_off_time_s: {toe_off}\n{extra}"
             "time_s,tmt,ankle,knee,hip\n")
@@ -133,15 +135,35 @@ CASES = [
     ("perch-aero-without-wings", {}, ["perch", "--aero", "--no-wings"], "--aero"),
     ("perch-out-under-a-file", {"f": "x"}, ["perch", "--out", "f/run"], "--out"),
     ("perch-knee-below-perch", {"k.csv": kinematics_csv(
-        [(0.02 * i, 5, -170, 170, -5) for i in range(11)])}, ["perch", "k.csv"], "below"),
+        [(0.02 * i, 5, -170, 170, -5) for i in range(11)], species="Geopelia cuneata")}, ["perch", "k.csv"], "below"),
     ("perch-spline-overshoot", {"k.csv": kinematics_csv(
         [(0.0, 60, -80, 70, -60), (0.01, 60, -80, 70, -60), (0.02, 178, -80, 70, -60),
-         (0.2, 178, -80, 70, -60), (0.21, 60, -80, 70, -60), (0.22, 60, -80, 70, -60)])},
+         (0.2, 178, -80, 70, -60), (0.21, 60, -80, 70, -60), (0.22, 60, -80, 70, -60)],
+        species="Geopelia cuneata")},
      ["perch", "k.csv", "--no-wings"], "overshoots"),
     ("perch-last-knot-at-1000s", {"k.csv": kinematics_csv(
-        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)])}, ["perch", "k.csv", "--no-wings"],
+        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)], species="Geopelia cuneata")}, ["perch", "k.csv", "--no-wings"],
      "--sample-step"),
     ("perch-unknown-trial", {}, ["perch", "nothing"], "nothing"),
+    # ---- the species the file names, the wings it has --------------------------------------
+    ("perch-file-species-unknown", {"k.csv": kinematics_csv(good_rows(), species="Dodo ineptus")},
+     ["perch", "k.csv"], "Dodo ineptus"),
+    ("perch-file-species-unknown-lists-available", {"k.csv": kinematics_csv(
+        good_rows(), species="Dodo ineptus")}, ["perch", "k.csv"], "Geopelia cuneata"),
+    ("perch-file-species-unknown-says-how-to-add", {"k.csv": kinematics_csv(
+        good_rows(), species="Dodo ineptus")}, ["perch", "k.csv"], "--species-dir"),
+    ("perch-file-species-disagrees", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+     ["perch", "k.csv", "--species", "guinea_fowl"], "Geopelia cuneata"),
+    ("perch-file-species-placeholder", {"k.csv": kinematics_csv(good_rows(), species="unknown")},
+     ["perch", "k.csv"], "--species"),
+    ("perch-species-dir-missing", {}, ["perch", "--species-dir", "no/such/dir"], "no/such/dir"),
+    ("perch-wings-without-wing-columns", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+     ["perch", "k.csv", "--wings"], "--no-wings"),
+    ("perch-wings-without-wing-columns-names-file", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+     ["perch", "k.csv", "--wings"], "k.csv"),
+    ("perch-wings-without-wing-columns-names-them", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+     ["perch", "k.csv", "--wings"], "right_wrist_twist"),
+    ("ground-wings-and-no-wings", {}, ["ground", "--wings", "--no-wings"], "--no-wings"),
     # ---- ground ---------------------------------------------------------------------------
     ("ground-dt-negative", {}, ["ground", "--dt", "-1e-5"], "--dt"),
     ("ground-dt-1e-8", {}, ["ground", "--dt", "1e-8"], "--dt"),
