@@ -65,7 +65,7 @@ def test_perch_out_then_replay_html(tmp_path):
 
 def test_bad_kinematics_file_exits_2_and_writes_nothing(tmp_path):
     bad = tmp_path / "bad.csv"
-    bad.write_text("# species: x\n# convention: relative\n# provenance: measured\n"
+    bad.write_text("# species: Geopelia cuneata\n# convention: relative\n# provenance: measured\n"
                    "# source: test\ntime_s,tmt,ankle,knee,hip\n0,1,-1,1,-1\n0.1,1,-1,1,-1\n"
                    "0.1,1,-1,1,-1\n0.3,1,-1,1,-1\n")
     out = tmp_path / "never"

@@ -12,7 +12,9 @@ OPTION_OF_FIELD = {"joint_stiffness": "--joint-stiffness", "joint_damping": "--j
                    "actuation": "--actuation", "foot_stiffness": "--foot-stiffness",
                    "foot_damping": "--foot-damping", "mu": "--mu", "friction": "--friction",
                    "foot": "--foot", "aero": "--aero", "wings": "--wings",
-                   "species_dirs": "--species-dir"}
+                   "species_dirs": "--species-dir", "dt_s": "--dt", "sample_step_s": "--sample-step"}
+# fields that also name a kinematics file's metadata key: mapped only when no file is named
+_OPTION_OF_FIELD_WITHOUT_FILE = {"toe_off_time_s": "--toe-off-time"}
 
 
 def named_for_the_cli(err):
@@ -25,12 +27,16 @@ def named_for_the_cli(err):
         for fld, option in OPTION_OF_FIELD.items():
             kind = kind.replace(f"'{fld}'", option)
         return err if kind == err.kind else UnknownNameError(kind, err.name, err.valid)
-    if not isinstance(err, InputError) or err.field not in OPTION_OF_FIELD:
+    if not isinstance(err, InputError):
+        return err
+    option = OPTION_OF_FIELD.get(err.field)
+    if option is None and err.source is None:
+        option = _OPTION_OF_FIELD_WITHOUT_FILE.get(err.field)
+    if option is None:
         return err
     prefix = str(InputError("", source=err.source, field=err.field, row=err.row))
     message = str(err)[len(prefix):] if str(err).startswith(prefix) else str(err)
-    return InputError(message, source=err.source, field=OPTION_OF_FIELD[err.field],
-                      row=err.row, value=err.value)
+    return type(err)(message, source=err.source, field=option, row=err.row, value=err.value)
 
 
 def _model_options(args):
@@ -54,13 +60,15 @@ def perch_options(args):
                         sample_step_s=args.sample_step, aero=bool(args.aero))
 
 
-def _run_and_print(args, options, summary) -> int:
-    """Run one perch or ground job (``--out`` checked first) and print its JSON or summary."""
+def _run_and_print(args, make_options, summary) -> int:
+    """Run one perch or ground job (``make_options(args)``; ``--out`` checked first) and print
+    its JSON or summary; the job layer's errors name the command-line options."""
     from ..errors import AvianidError
     from ..jobs.run import run_job
 
-    output(args, "--out", directory=True)
     try:
+        options = make_options(args)
+        output(args, "--out", directory=True)
         info = run_job(options, out=args.out, figures=figures, force=args.force).info
     except AvianidError as err:
         mapped = named_for_the_cli(err)
@@ -79,7 +87,7 @@ def _run_and_print(args, options, summary) -> int:
 def _cmd_perch(args) -> int:
     from ..jobs.summaries import format_perch
 
-    return _run_and_print(args, perch_options(args), format_perch)
+    return _run_and_print(args, perch_options, format_perch)
 
 
 def _stiffness(text: str):
@@ -136,7 +144,7 @@ def ground_options(args, stiffness=None):
 def _cmd_ground(args) -> int:
     from ..jobs.summaries import format_ground
 
-    return _run_and_print(args, ground_options(args), format_ground)
+    return _run_and_print(args, ground_options, format_ground)
 
 
 def add_trial_args(s, job) -> None:

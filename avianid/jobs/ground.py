@@ -237,16 +237,16 @@ class GroundOptions:
         in_range(self.dt_s, "--dt (dt_s)", 1e-7, 1e-3, unit="s", advice="the paper's RK4 step is 1e-5 s")
         for value, option, check in (
                 (self.cutoff_hz, "--cutoff-hz (cutoff_hz)", positive),
-                (self.foot_stiffness, "--foot-stiffness", positive),
-                (self.foot_damping, "--foot-damping", non_negative),
+                (self.foot_stiffness, "foot_stiffness", positive),
+                (self.foot_damping, "foot_damping", non_negative),
                 (self.armature, "armature", non_negative),
                 (self.t_end_s, "t_end_s", positive)):
             if value is not None:
                 check(value, option)
         positive(self.joint_damping_ratio, "joint_damping_ratio")
         object.__setattr__(self, "species_dirs", as_dirs(self.species_dirs))
-        for value, option, check in ((self.joint_stiffness, "--joint-stiffness", positive),
-                                     (self.joint_damping, "--joint-damping", non_negative)):
+        for value, option, check in ((self.joint_stiffness, "joint_stiffness", positive),
+                                     (self.joint_damping, "joint_damping", non_negative)):
             for v in (value.values() if isinstance(value, dict) else
                       () if value is None else (value,)):
                 check(v, option)
@@ -323,7 +323,7 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
     else:
         opts = replace(opts, wings=_has_wings(bird))
     span = (options.t_end_s or motion.t_end) - motion.t_start
-    work_bound(span / options.dt_s, MAX_STEPS, "integration steps", "--dt",
+    work_bound(span / options.dt_s, MAX_STEPS, "integration steps", "dt_s",
                f"use a coarser --dt or a kinematics file spanning less time (it spans {span:g} s)")
     n = int(min(span / options.dt_s, MAX_CHECK_SAMPLES)) + 1
     check_motion(bird, motion.sample(np.linspace(motion.t_start, motion.t_end, n)),

@@ -145,10 +145,11 @@ def job_wings(requested: bool | None, trial_file, source: str) -> tuple[bool, st
         return True, has[where] + ("" if requested is None else " (--wings, wings=True)")
     partial = len(missing) < len(ALL_WING_JOINTS)
     if requested:
-        lack = (f"only some wing columns: missing {', '.join(missing)}" if partial else
+        lack = (f"only some wing columns (missing {', '.join(missing)})" if partial else
                 f"no wing columns (the wing model needs all {len(missing)}: "
                 f"{', '.join(missing)}) and no x_wing_* metadata")
-        raise InputError(f"the wings need wing motion, but the file has {lack}; run the "
+        raise InputError(f"the wings need wing motion, but the file has no wing motion the "
+                         f"model can use: {lack}; run the "
                          "wingless model with --no-wings (wings=False in the API), or add the "
                          "wing columns or the x_wing_* metadata", source=source, field="wings",
                          value=True)

@@ -193,13 +193,14 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
                          "or pass --toe-off-time", source=str(trial.path), field="toe_off_time_s")
     m = trial.motion
     if not m.t_start < T <= m.t_end + 1e-9:
-        where = "--toe-off-time" if options.toe_off_time_s is not None else "toe_off_time_s"
+        where = "toe_off_time_s"
         raise InputError(f"toe-off at {T:g} s is outside the kinematics' span "
                          f"({m.t_start:g} s, {m.t_end:g} s]; give a time within it",
                          source=None if options.toe_off_time_s is not None else str(trial.path),
                          field=where, value=T)
     work_bound((m.t_end - m.t_start) / options.sample_step_s + 1, MAX_SAMPLES, "samples",
-               "--sample-step", f"use a coarser --sample-step or a kinematics file spanning "
+               "sample_step_s", f"use a coarser sample step (--sample-step, sample_step_s) or a "
+               f"kinematics file spanning "
                f"less time (it spans {m.t_end - m.t_start:g} s)")
     traj = trial.sample(dt=options.sample_step_s)
     check_motion(bird, traj, str(trial.path))

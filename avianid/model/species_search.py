@@ -178,11 +178,11 @@ def check_file_species(file_species: str | None, morphology, *, source: str,
         return
     hits = match_species(file_species, species_catalogue(dirs))
     other = (f"; it names {'; '.join(e.describe() for e in hits)}" if hits else
-             "; it matches no species TOML either")
+             f"; it matches no species TOML either ({HOW_TO_ADD})")
     chosen = f"{morphology.name} ({morphology.path or 'given as a Morphology'})"
     raise InputError(f"the file says species {file_species!r} but the species chosen is "
                      f"{chosen}{other}; drop --species to use the file's species, or fix the "
-                     f"file's '# species:' line; {HOW_TO_ADD}", source=source, field="species",
+                     "file's '# species:' line", source=source, field="species",
                      value=file_species)
 
 
