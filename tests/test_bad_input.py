@@ -31,6 +31,9 @@ def kinematics_csv(rows, *, sampling="knots", extra="", unit="deg", toe_off=0.1,
     return head + "".join(",".join(f"{x:.9g}" for x in r) + "\n" for r in rows)
 
 
+DOVE = "Geopelia cuneata"  # a file saying so runs the dove (the perch cases)
+
+
 def good_rows(n=11, span=0.2):
     return [(span * i / (n - 1), 60 + 20 * i / (n - 1), -80, 70, -60) for i in range(n)]
 
@@ -135,14 +138,14 @@ CASES = [
     ("perch-aero-without-wings", {}, ["perch", "--aero", "--no-wings"], "--aero"),
     ("perch-out-under-a-file", {"f": "x"}, ["perch", "--out", "f/run"], "--out"),
     ("perch-knee-below-perch", {"k.csv": kinematics_csv(
-        [(0.02 * i, 5, -170, 170, -5) for i in range(11)], species="Geopelia cuneata")}, ["perch", "k.csv"], "below"),
+        [(0.02 * i, 5, -170, 170, -5) for i in range(11)], species=DOVE)}, ["perch", "k.csv"], "below"),
     ("perch-spline-overshoot", {"k.csv": kinematics_csv(
         [(0.0, 60, -80, 70, -60), (0.01, 60, -80, 70, -60), (0.02, 178, -80, 70, -60),
          (0.2, 178, -80, 70, -60), (0.21, 60, -80, 70, -60), (0.22, 60, -80, 70, -60)],
-        species="Geopelia cuneata")},
+        species=DOVE)},
      ["perch", "k.csv", "--no-wings"], "overshoots"),
     ("perch-last-knot-at-1000s", {"k.csv": kinematics_csv(
-        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)], species="Geopelia cuneata")}, ["perch", "k.csv", "--no-wings"],
+        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)], species=DOVE)}, ["perch", "k.csv", "--no-wings"],
      "--sample-step"),
     ("perch-unknown-trial", {}, ["perch", "nothing"], "nothing"),
     # ---- the species the file names, the wings it has --------------------------------------
@@ -152,16 +155,16 @@ CASES = [
         good_rows(), species="Dodo ineptus")}, ["perch", "k.csv"], "Geopelia cuneata"),
     ("perch-file-species-unknown-says-how-to-add", {"k.csv": kinematics_csv(
         good_rows(), species="Dodo ineptus")}, ["perch", "k.csv"], "--species-dir"),
-    ("perch-file-species-disagrees", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+    ("perch-file-species-disagrees", {"k.csv": kinematics_csv(good_rows(), species=DOVE)},
      ["perch", "k.csv", "--species", "guinea_fowl"], "Geopelia cuneata"),
     ("perch-file-species-placeholder", {"k.csv": kinematics_csv(good_rows(), species="unknown")},
      ["perch", "k.csv"], "--species"),
     ("perch-species-dir-missing", {}, ["perch", "--species-dir", "no/such/dir"], "no/such/dir"),
-    ("perch-wings-without-wing-columns", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+    ("perch-wings-without-wing-columns", {"k.csv": kinematics_csv(good_rows(), species=DOVE)},
      ["perch", "k.csv", "--wings"], "--no-wings"),
-    ("perch-wings-without-wing-columns-names-file", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+    ("perch-wings-without-wing-columns-names-file", {"k.csv": kinematics_csv(good_rows(), species=DOVE)},
      ["perch", "k.csv", "--wings"], "k.csv"),
-    ("perch-wings-without-wing-columns-names-them", {"k.csv": kinematics_csv(good_rows(), species="Geopelia cuneata")},
+    ("perch-wings-without-wing-columns-names-them", {"k.csv": kinematics_csv(good_rows(), species=DOVE)},
      ["perch", "k.csv", "--wings"], "right_wrist_twist"),
     ("ground-wings-and-no-wings", {}, ["ground", "--wings", "--no-wings"], "--no-wings"),
     # ---- ground ---------------------------------------------------------------------------

@@ -150,3 +150,53 @@ def test_invalid_timeseries_is_named(written, tmp_path):
     (tmp_path / "timeseries.csv").write_text("t_s,fx_n\n0,1\n")
     with pytest.raises(InputError, match="timeseries.csv, 'q_root_x': missing column"):
         load_result(tmp_path)
+
+
+@pytest.mark.parametrize("name", ["perch", "ground"])
+def test_the_result_embeds_its_morphology_and_rebuilds_it_exactly(jobs, written, name):
+    """run.json carries every Morphology field; the model rebuilt from it has the run's
+    masses, inertias and joint placements bit for bit (floats round-trip through JSON)."""
+    from avianid.model.morphology import Morphology
+
+    job, loaded = jobs[name], load_result(written[name][0])
+    morph = job.result.bird.morphology
+    embedded = loaded.info["morphology"]
+    assert {f.name for f in fields(Morphology)} <= set(embedded)
+    assert embedded["toml_values"]["mass.total"] == morph.mass_kg
+    assert embedded["toml_units"]["mass.total"] == "kg"
+    assert Morphology.from_dict(embedded) == morph
+    ran, rebuilt = job.result.bird.model, loaded.bird.model
+    for a, b in zip(ran.inertias, rebuilt.inertias, strict=True):
+        assert a.mass == b.mass
+        np.testing.assert_array_equal(a.inertia, b.inertia)
+    for a, b in zip(ran.jointPlacements, rebuilt.jointPlacements, strict=True):
+        np.testing.assert_array_equal(a.homogeneous, b.homogeneous)
+    assert loaded.info["wings"] == job.info["model_options"]["wings"]
+    assert isinstance(loaded.info["wings_reason"], str) and loaded.info["wings_reason"]
+
+
+def test_a_result_written_before_results_embedded_the_morphology_still_loads(written,
+                                                                              tmp_path):
+    """Older run.json files name the species only: the bundled species is loaded by name."""
+    import shutil
+
+    d = tmp_path / "old"
+    shutil.copytree(written["perch"][0], d)
+    info = json.loads((d / "run.json").read_text())
+    del info["morphology"], info["wings_reason"]
+    (d / "run.json").write_text(json.dumps(info))
+    loaded = load_result(d)
+    assert loaded.bird.morphology.name == "diamond_dove"
+    assert loaded.bird.total_mass_kg == pytest.approx(0.052, rel=1e-12)
+
+
+def test_a_bad_embedded_morphology_names_run_json(written, tmp_path):
+    import shutil
+
+    d = tmp_path / "bad"
+    shutil.copytree(written["perch"][0], d)
+    info = json.loads((d / "run.json").read_text())
+    info["morphology"]["mass_kg"] = -1.0
+    (d / "run.json").write_text(json.dumps(info))
+    with pytest.raises(InputError, match="run.json: morphology"):
+        load_result(d)

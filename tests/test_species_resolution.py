@@ -20,6 +20,7 @@ import pytest
 from avianid._paths import KINEMATICS_DIR, SPECIES_DIR
 from avianid.errors import InputError
 from avianid.model.species_search import SPECIES_PATH_ENV
+
 from .conftest import run_cli
 
 PIGEON_MASS_KG = 0.40

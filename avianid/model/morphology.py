@@ -247,6 +247,10 @@ class Morphology:
             return cls(**kw)
         except TypeError as err:
             raise MorphologyError(f"invalid morphology record ({err})", source=source) from err
+        except MorphologyError as err:  # name the record, not the TOML it once came from
+            prefix = str(MorphologyError("", source=err.source, field=err.field))
+            raise MorphologyError(str(err)[len(prefix):], source=source, field=err.field,
+                                  value=err.value) from err
 
 
 def available_species(species_dir: Path = SPECIES_DIR) -> list[str]:
