@@ -77,7 +77,10 @@ def _ignore_leftovers(directory: str, names: list[str]) -> set[str]:
 
 
 def _without_paths_and_timings(d: dict) -> dict:
-    return {k: v for k, v in d.items() if k not in PATH_KEYS and "wall" not in k}
+    out = {k: v for k, v in d.items() if k not in PATH_KEYS and "wall" not in k}
+    if isinstance(out.get("morphology"), dict):  # the embedded morphology names its TOML
+        out["morphology"] = {k: v for k, v in out["morphology"].items() if k != "path"}
+    return out
 
 
 def _setuptools_major() -> int:
