@@ -25,7 +25,7 @@ from ..errors import InputError
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from .force_plate import ForcePlateComparison, check_force_plate_options, force_plate_comparison, perch_loads
-from .inputs import DEFAULT_SPECIES, ModelOptions, check_motion, job_bird, job_trial
+from .inputs import ModelOptions, as_dirs, check_motion, job_bird, job_model
 from .sign_changes import DEFAULT_MIN_HOLD_OVER_T, sign_change_summary
 
 MAX_SAMPLES = 200_000
@@ -153,8 +153,12 @@ class PerchOptions:
     """One perch job.
 
     kinematics: bundled trial name or kinematics file; None: the bundled dove trial.
-    species: bundled species name, TOML path, or a :class:`avianid.model.morphology.Morphology`.
-    model: how the bird model is built.
+    species: None (the default): the species the kinematics file's ``species`` metadata
+        names; else a species name (bundled or in ``species_dirs``), a TOML path, or a
+        :class:`avianid.model.morphology.Morphology`, which the file's species must match.
+    species_dirs: more directories of species TOMLs (besides the bundled ones and
+        ``AVIANID_SPECIES_PATH``'s).
+    model: how the bird model is built (``wings`` None: by the data).
     cutoff_hz: smoothing cut-off for 'sampling: dense' kinematics [Hz].
     toe_off_time_s: toe-off time T [s]; None: the file's ``toe_off_time_s``.
     sample_step_s: time step of the inverse dynamics [s].
@@ -166,7 +170,7 @@ class PerchOptions:
     """
 
     kinematics: str | Path | None = None
-    species: str | Path | Morphology = DEFAULT_SPECIES["perch"]
+    species: str | Path | Morphology | None = None
     model: ModelOptions = ModelOptions()
     cutoff_hz: float | None = None
     toe_off_time_s: float | None = None
@@ -176,6 +180,7 @@ class PerchOptions:
     interpolation: str | None = None
     force_plate: str | Path | None = None
     force_plate_offset_s: float | None = None
+    species_dirs: tuple[str | Path, ...] = ()
 
     def __post_init__(self) -> None:
         check_force_plate_options(self.interpolation, self.force_plate, self.force_plate_offset_s)
@@ -185,6 +190,7 @@ class PerchOptions:
             positive(self.toe_off_time_s, "--toe-off-time (toe_off_time_s)")
         if self.cutoff_hz is not None:
             positive(self.cutoff_hz, "--cutoff-hz (cutoff_hz)")
+        object.__setattr__(self, "species_dirs", as_dirs(self.species_dirs))
 
 
 @dataclass(frozen=True)
@@ -201,26 +207,28 @@ class PerchJob:
 
 def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     """Run one perch job: model, trial, inverse dynamics, windows, summary."""
-    opts = options.model
+    inputs = job_model("perch", options.kinematics, options.species, options.model,
+                       cutoff_hz=options.cutoff_hz, species_dirs=options.species_dirs,
+                       interpolation=options.interpolation)
+    bird, trial, opts = inputs.bird, inputs.trial, inputs.model
     if options.aero and not opts.wings:
-        raise InputError("aerodynamics needs the wings: drop --no-wings (or --aero)",
-                         field="--aero")
-    bird = job_bird(options.species, opts)
-    trial = job_trial("perch", options.kinematics, bird, wings=opts.wings,
-                      cutoff_hz=options.cutoff_hz, interpolation=options.interpolation)
+        raise InputError(f"aerodynamics needs the wings (and a trial with wing motion), but "
+                         f"the model has none ({inputs.wings_reason}); drop the aero option",
+                         source=str(trial.path), field="aero")
     T = options.toe_off_time_s if options.toe_off_time_s is not None else trial.toe_off_time_s
     if not T:
         raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
                          "or pass --toe-off-time", source=str(trial.path), field="toe_off_time_s")
     m = trial.motion
     if not m.t_start < T <= m.t_end + 1e-9:
-        where = "--toe-off-time" if options.toe_off_time_s is not None else "toe_off_time_s"
+        where = "toe_off_time_s"
         raise InputError(f"toe-off at {T:g} s is outside the kinematics' span "
                          f"({m.t_start:g} s, {m.t_end:g} s]; give a time within it",
                          source=None if options.toe_off_time_s is not None else str(trial.path),
                          field=where, value=T)
     work_bound((m.t_end - m.t_start) / options.sample_step_s + 1, MAX_SAMPLES, "samples",
-               "--sample-step", f"use a coarser --sample-step or a kinematics file spanning "
+               "sample_step_s", f"use a coarser sample step (--sample-step, sample_step_s) or a "
+               f"kinematics file spanning "
                f"less time (it spans {m.t_end - m.t_start:g} s)")
     traj = trial.sample(dt=options.sample_step_s)
     check_motion(bird, traj, str(trial.path))
@@ -232,15 +240,17 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     result = run_perch(bird, traj, T, aero=aero)
     no_wings = None
     if opts.wings and options.compare_without_wings:
-        bird_nw = job_bird(options.species, replace(opts, wings=False))
+        bird_nw = job_bird(bird.morphology, replace(opts, wings=False))
         no_wings = run_perch(bird_nw, traj, T)
     s = dict(result.summary)
     info = {"job": "perch", "species": bird.morphology.name, "kinematics": str(trial.path),
             "reconstructed": trial.reconstructed, "wings": opts.wings,
+            "wings_reason": inputs.wings_reason,
             "aero": aero is not None, "model_options": opts.to_dict(),
             "allow_implausible": bird.morphology.allow_implausible,
             # the kinematics file's perch_diameter_m; None: the replay draws its default
-            "perch_diameter_m": trial.file.metadata.perch_diameter_m, **s}
+            "perch_diameter_m": trial.file.metadata.perch_diameter_m,
+            "morphology": bird.morphology.to_dict(), **s}
     if no_wings is not None:
         sn = no_wings.summary
         info["without_wings"] = sn
