@@ -3,81 +3,75 @@
 Implements and extends Parslew, Sivalingam & Crowther (2018), "A dynamics and stability
 framework for avian jumping take-off", R. Soc. Open Sci. 5:181544.
 
-The public API (what the CLI and the notebooks use) is re-exported here; figures and the
-meshcat replay live in the leaf package :mod:`avianid.viz`.
+The public API (what the CLI and the notebooks use) is re-exported here, lazily: a name's
+module is imported on first use, so ``import avianid`` costs almost nothing and a command
+loads only what it needs.  Figures and the meshcat replay live in the leaf package
+:mod:`avianid.viz`.
 """
 
-from .analytic import (
-                       fig3_cases,
-                       fig6_cases,
-                       massless_leg_jump,
-                       planar_tipping,
-                       spring_leg_jump,
-                       spring_stutter_case,
-)
-from .conventions import ALL_WING_JOINTS, LEG_JOINTS, G
-from .dynamics.actuation import Actuation, PassiveJoint
-from .dynamics.aero import WingAeroParams, aero_support_wrench, aero_wrench_world
-from .dynamics.contact import STIFFNESS_PRESETS_N_PER_M, SpringDamperContact, contact_stiffness
-from .dynamics.inverse import Reactions, support_reactions
-from .errors import AvianidError, InputError, MorphologyError, SimulationError, UnknownNameError
-from .jobs.ground import GroundResult, run_ground, simulation_options, simulation_windows
-from .jobs.perch import PerchResult, run_perch
-from .jobs.result_dir import load_result
-from .kinematics import (
-                       DigitisingWarning,
-                       JointMotion,
-                       KinematicsFile,
-                       KinematicsMetadata,
-                       Trajectory,
-                       absolute_to_relative,
-                       anatomical_to_relative,
-                       landmarks_to_angles,
-                       read_kinematics,
-                       read_landmarks,
-                       read_mot,
-                       relative_to_absolute,
-                       relative_to_anatomical,
-                       write_kinematics,
-                       write_mot,
-)
-from .kinematics.trials import Trial, bundled_trials, load_trial
-from .kinematics.wing import WingKinematicsParams, wing_motion
-from .model.bird import BirdModel, build_model, load_bird, load_urdf
-from .model.morphology import Morphology, available_species, load_species
-from .model.urdf import ModelVariant
-from .simulate import SimulationResult, SimulationSettings, articulated_foot_joints, simulate
-from .stability import (
-                       StabilityMap,
-                       StabilityWindows,
-                       acceleration_angle,
-                       center_of_pressure,
-                       center_of_pressure_from_wrench,
-                       cog_bounds,
-                       cog_bounds_dimensionless,
-                       stability_map,
-                       stability_windows,
-)
-from .studies.joint_compliance import joint_compliance_experiment, pd_convergence_study
-from .studies.modulation import deepen_tmt_drop, modulation_study, scale_tmt_rate, tmt_phases
+from __future__ import annotations
+
+import importlib
+import sys
+import types
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "__version__", "absolute_to_relative", "acceleration_angle", "Actuation", "aero_support_wrench",
-    "aero_wrench_world", "ALL_WING_JOINTS", "anatomical_to_relative", "articulated_foot_joints",
-    "available_species", "AvianidError", "BirdModel", "build_model", "bundled_trials", "center_of_pressure",
-    "center_of_pressure_from_wrench", "cog_bounds", "cog_bounds_dimensionless", "contact_stiffness",
-    "deepen_tmt_drop", "DigitisingWarning", "fig3_cases", "fig6_cases", "G", "GroundResult", "InputError",
-    "joint_compliance_experiment", "JointMotion", "KinematicsFile", "KinematicsMetadata",
-    "landmarks_to_angles", "LEG_JOINTS", "load_bird", "load_result", "load_species", "load_trial", "load_urdf",
-    "massless_leg_jump", "ModelVariant", "modulation_study", "Morphology", "MorphologyError",
-    "PassiveJoint", "pd_convergence_study", "PerchResult", "planar_tipping", "Reactions", "read_kinematics",
-    "read_landmarks", "read_mot", "relative_to_absolute", "relative_to_anatomical", "run_ground",
-    "run_perch", "scale_tmt_rate", "simulate", "simulation_options", "simulation_windows",
-    "SimulationError", "SimulationResult", "SimulationSettings", "spring_leg_jump", "spring_stutter_case",
-    "SpringDamperContact", "stability_map", "stability_windows", "StabilityMap", "StabilityWindows",
-    "STIFFNESS_PRESETS_N_PER_M", "support_reactions", "tmt_phases", "Trajectory", "Trial",
-    "UnknownNameError", "wing_motion", "WingAeroParams", "WingKinematicsParams", "write_kinematics",
-    "write_mot"
-]
+# public name -> the module (relative to this package) that defines it
+_MODULES: dict[str, tuple[str, ...]] = {
+    ".analytic": ("fig3_cases", "fig6_cases", "massless_leg_jump", "planar_tipping", "spring_leg_jump",
+        "spring_stutter_case"),
+    ".conventions": ("ALL_WING_JOINTS", "G", "LEG_JOINTS"),
+    ".dynamics.actuation": ("Actuation", "PassiveJoint"),
+    ".dynamics.aero": ("aero_support_wrench", "aero_wrench_world", "WingAeroParams"),
+    ".dynamics.contact": ("contact_stiffness", "SpringDamperContact", "STIFFNESS_PRESETS_N_PER_M"),
+    ".dynamics.inverse": ("Reactions", "support_reactions"),
+    ".errors": ("AvianidError", "InputError", "MorphologyError", "SimulationError", "UnknownNameError"),
+    ".jobs.ground": ("GroundResult", "run_ground", "simulation_options", "simulation_windows"),
+    ".jobs.perch": ("PerchResult", "run_perch"),
+    ".jobs.result_dir": ("load_result",),
+    ".kinematics": ("absolute_to_relative", "anatomical_to_relative", "DigitisingWarning", "JointMotion",
+        "KinematicsFile", "KinematicsMetadata", "landmarks_to_angles", "read_kinematics", "read_landmarks",
+        "read_mot", "relative_to_absolute", "relative_to_anatomical", "Trajectory", "write_kinematics",
+        "write_mot"),
+    ".kinematics.trials": ("bundled_trials", "load_trial", "Trial"),
+    ".kinematics.wing": ("wing_motion", "WingKinematicsParams"),
+    ".model.bird": ("BirdModel", "build_model", "load_bird", "load_urdf"),
+    ".model.morphology": ("available_species", "load_species", "Morphology"),
+    ".model.urdf": ("ModelVariant",),
+    ".simulate": ("articulated_foot_joints", "simulate", "SimulationResult", "SimulationSettings"),
+    ".stability": ("acceleration_angle", "center_of_pressure", "center_of_pressure_from_wrench",
+        "cog_bounds", "cog_bounds_dimensionless", "stability_map", "stability_windows", "StabilityMap",
+        "StabilityWindows"),
+    ".studies.joint_compliance": ("joint_compliance_experiment", "pd_convergence_study"),
+    ".studies.modulation": ("deepen_tmt_drop", "modulation_study", "scale_tmt_rate", "tmt_phases"),
+}
+_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
+
+__all__ = sorted(["__version__", *_EXPORTS], key=str.lower)
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
+class _Package(types.ModuleType):
+    """The import system binds a submodule to its package when it is imported; where a
+    public name is also a submodule's name (``simulate``), the name keeps the function."""
+
+    def __setattr__(self, name: str, value) -> None:
+        if isinstance(value, types.ModuleType) and _EXPORTS.get(name) == f".{name}":
+            value = getattr(value, name)
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

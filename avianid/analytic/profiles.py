@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicSpline
 
 from ..errors import InputError
 from ._checks import TimeFunction, _finite, _positive
@@ -164,6 +163,8 @@ def sampled_profile(
     if np.any(np.diff(t) <= 0.0):
         raise InputError("must be strictly increasing", field="t")
     breakpoints = tuple(float(x) for x in t)
+    from scipy.interpolate import CubicSpline
+
     if speed_m_s is None and acceleration_m_s2 is None:
         spline = CubicSpline(t, length)
         d1, d2 = spline.derivative(1), spline.derivative(2)

@@ -9,7 +9,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..conventions import G
 from ..errors import InputError, SimulationError
@@ -91,6 +90,8 @@ def spring_leg_jump(
 
     def l0(s: float) -> float:
         return float(np.asarray(rest(np.asarray(s, dtype=float))).reshape(-1)[0])
+
+    from scipy.integrate import solve_ivp
 
     def contact_rhs(s, state):
         return [state[1], k_over_m * (l0(s) - state[0]) - G]

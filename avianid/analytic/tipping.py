@@ -10,7 +10,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import brentq
 
 from ..conventions import G
 from ..errors import InputError
@@ -142,6 +141,8 @@ def planar_tipping(
     """
     _positive(t_max, "t_max")
     x_c = jumper.foot_length_m
+
+    from scipy.optimize import brentq
 
     def outside(x):  # > 0 off the foot
         return np.maximum(-x, x - x_c)

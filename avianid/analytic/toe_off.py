@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..conventions import G
 from ..errors import InputError, SimulationError
@@ -81,6 +80,7 @@ def _first_toe_off(
         if i == 0:
             t_off = t0
         else:
+            from scipy.optimize import brentq
 
             def fun(s):
                 return float(profile.acceleration(np.array([s]))[0]) + G
@@ -119,6 +119,8 @@ def _first_touchdown(
     if not down.size:
         return None
     k = up[0] + down[0]
+    from scipy.optimize import brentq
+
     return brentq(lambda s: float(height(np.array([s]))[0]), grid[k - 1], grid[k], xtol=_XTOL)
 
 

@@ -67,7 +67,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from scipy.special import expit
 
 from ..conventions import WING_SEGMENTS, WING_SIDES
 from ..errors import InputError
@@ -185,6 +184,8 @@ def aerofoil_coefficients(alpha: np.ndarray | float, params: WingAeroParams
     (any shape; meaningful in [-pi, pi]).  Model: the module docstring."""
     alpha = np.asarray(alpha, dtype=float)
     m, a_s = params.stall_transition_rate_per_rad, params.stall_angle_rad
+    from scipy.special import expit
+
     w = expit(m * (a_s - alpha)) * expit(m * (a_s + alpha))
     attached_cl = params.lift_slope_per_rad * alpha
     s, c = np.sin(alpha), np.cos(alpha)

@@ -51,7 +51,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..errors import InputError, UnknownNameError
 from .angles import DEFAULT_LIMITS, LIMIT_TOLERANCE_RAD
@@ -257,6 +256,8 @@ def tmt_phases(motion: JointMotion, *, min_excursion_rad: float = DEFAULT_MIN_EX
     if len(piv) < 2:
         raise InputError(f"the TMT angle moves less than {math.degrees(min_excursion_rad):.3g}"
                          " deg over the trial: no extension phase to modulate", field=TMT)
+
+    from scipy.optimize import brentq
 
     def v_at(x):
         return float(_tmt(motion, j, x)[1][0])

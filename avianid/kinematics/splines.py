@@ -11,14 +11,16 @@ from __future__ import annotations
 
 import bisect
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.interpolate as si
-import scipy.linalg as sl
-import scipy.sparse as sp
 
 from ..errors import InputError
 from ._validate import _check_finite, _check_names, _check_time
+
+if TYPE_CHECKING:  # scipy loads only where a spline is smoothed (~0.5 s to import)
+    import scipy.interpolate as si
+    import scipy.sparse as sp
 
 __all__ = [
     "MIN_SMOOTHING_SAMPLES",
@@ -144,6 +146,8 @@ def _bspline_derivative_matrix(knots: np.ndarray, k: int) -> sp.csr_matrix:
     nb = knots.size - k - 1
     i = np.arange(nb - 1)
     scale = k / (knots[i + k + 1] - knots[i + 1])
+    import scipy.sparse as sp
+
     return sp.diags([-scale, scale], [0, 1], shape=(nb - 1, nb), format="csr")
 
 
@@ -153,6 +157,10 @@ def _smoothing_quintic(tau: np.ndarray, y: np.ndarray, lam: float) -> si.BSpline
     ``tau``: (n,) strictly increasing abscissae, ``y``: (n, nj).  Knots at every sample
     (the minimiser over all functions is such a spline); banded Cholesky solve.
     """
+    import scipy.interpolate as si
+    import scipy.linalg as sl
+    import scipy.sparse as sp
+
     k = 5
     knots = np.concatenate([np.full(k + 1, tau[0]), tau[1:-1], np.full(k + 1, tau[-1])])
     b = si.BSpline.design_matrix(tau, knots, k).tocsr()
@@ -180,6 +188,71 @@ def _smoothing_quintic(tau: np.ndarray, y: np.ndarray, lam: float) -> si.BSpline
                          "resample the file to fewer samples", field="--cutoff-hz",
                          value=lam) from None
     return si.BSpline(knots, coef, k)
+
+
+def _solve_tridiagonal(dl, d, du, b: np.ndarray) -> np.ndarray:
+    """Solve the tridiagonal system (sub-, main and super-diagonal ``dl``, ``d``, ``du``)
+    for the right-hand sides ``b`` (n, nrhs): Gaussian elimination with partial pivoting,
+    operation for operation as LAPACK's ``dgtsv`` (what scipy's ``CubicSpline`` calls), so
+    the result is the same to the last bit."""
+    dl, d, du = [float(x) for x in dl], [float(x) for x in d], [float(x) for x in du]
+    b = np.array(b, dtype=float)
+    n = len(d)
+    for i in range(n - 1):
+        if abs(d[i]) >= abs(dl[i]):  # no row interchange
+            if d[i] == 0.0:
+                raise np.linalg.LinAlgError("singular tridiagonal system")
+            fact = dl[i] / d[i]
+            d[i + 1] = d[i + 1] - fact * du[i]
+            b[i + 1] = b[i + 1] - fact * b[i]
+            if i < n - 2:
+                dl[i] = 0.0
+        else:  # interchange rows i and i + 1
+            fact = d[i] / dl[i]
+            d[i] = dl[i]
+            temp = d[i + 1]
+            d[i + 1] = du[i] - fact * temp
+            if i < n - 2:
+                dl[i] = du[i + 1]
+                du[i + 1] = -fact * dl[i]
+            du[i] = temp
+            row = b[i].copy()
+            b[i] = b[i + 1]
+            b[i + 1] = row - fact * b[i + 1]
+    if d[n - 1] == 0.0:
+        raise np.linalg.LinAlgError("singular tridiagonal system")
+    b[n - 1] = b[n - 1] / d[n - 1]
+    b[n - 2] = (b[n - 2] - du[n - 2] * b[n - 1]) / d[n - 2]
+    for i in range(n - 3, -1, -1):
+        b[i] = (b[i] - du[i] * b[i + 1] - dl[i] * b[i + 2]) / d[i]
+    return b
+
+
+def _not_a_knot_block(x: np.ndarray, y: np.ndarray) -> _PolyBlock:
+    """The interpolating cubic spline through (x, y) with not-a-knot ends, x (n,) strictly
+    increasing with n >= 4, y (n, nj): scipy's ``CubicSpline(x, y, axis=0)`` computed the
+    same way (end slopes from the not-a-knot rows, a tridiagonal solve for the knot slopes,
+    then the Hermite coefficients) without importing scipy; equal to the last bit (tested)."""
+    n = x.size
+    dx = np.diff(x)
+    dxr = dx[:, None]
+    slope = np.diff(y, axis=0) / dxr
+    diag, upper, lower = np.zeros(n), np.zeros(n), np.zeros(n)  # banded rows 1, 0 and 2
+    b = np.empty(y.shape)
+    diag[1:-1] = 2 * (dx[:-1] + dx[1:])
+    upper[2:] = dx[:-1]
+    lower[:-2] = dx[1:]
+    b[1:-1] = 3 * (dxr[1:] * slope[:-1] + dxr[:-1] * slope[1:])
+    diag[0] = dx[1]
+    upper[1] = d = x[2] - x[0]
+    b[0] = ((dxr[0] + 2 * d) * dxr[1] * slope[0] + dxr[0] ** 2 * slope[1]) / d
+    diag[-1] = dx[-2]
+    lower[-2] = d = x[-1] - x[-3]
+    b[-1] = (dxr[-1] ** 2 * slope[-2] + (2 * d + dxr[-1]) * dxr[-2] * slope[-1]) / d
+    s = _solve_tridiagonal(lower[:-1], diag, upper[1:], b)
+    t = (s[:-1] + s[1:] - 2 * slope) / dxr
+    c = np.stack((t / dxr, (slope - s[:-1]) / dxr - t, s[:-1], y[:-1]), axis=1)
+    return _PolyBlock(x, c)
 
 
 def _bspline_to_block(spline: si.BSpline, x: np.ndarray, t0: float, scale: float) -> _PolyBlock:

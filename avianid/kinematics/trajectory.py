@@ -19,7 +19,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.interpolate as si
 
 from ..errors import InputError, UnknownNameError
 from ._validate import _check_names, _check_time, _check_units, _frozen_array
@@ -30,6 +29,7 @@ from .splines import (
     _bspline_to_block,
     _check_knots,
     _FunctionBlock,
+    _not_a_knot_block,
     _PolyBlock,
     _smoothing_quintic,
 )
@@ -183,6 +183,10 @@ class JointMotion:
         """
         t, q, names = _check_knots(t_knots, q_knots, joint_names, source, MIN_SPLINE_KNOTS,
                                    "a cubic spline")
+        if isinstance(bc_type, str) and bc_type == "not-a-knot":  # the files' case: no scipy
+            return cls([_not_a_knot_block(t, q)], names, units, hold_ends=hold_ends)
+        import scipy.interpolate as si
+
         try:
             spline = si.CubicSpline(t, q, axis=0, bc_type=bc_type)
         except ValueError as err:

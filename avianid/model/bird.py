@@ -22,7 +22,8 @@ import pinocchio as pin
 from .. import conventions as cv
 from ..errors import InputError, UnknownNameError
 from .morphology import Morphology, load_species
-from .urdf import FRAME_MID_TOE, ModelVariant, urdf_string
+from .urdf import FRAME_MID_TOE, ModelVariant
+from .urdf_cache import cached_urdf_string
 
 KINDS = ("perch", "ground")
 ROOT_JOINT = "root_joint"
@@ -157,7 +158,8 @@ def load_bird(species: str | Path | Morphology = "guinea_fowl", kind: str = "gro
     morph = species if isinstance(species, Morphology) else load_species(species)
     variant = ModelVariant(wings=wings, massive_legs=massive_legs, slenderness=slenderness,
                            cog_shift_m=cog_shift_m, foot=foot)
-    return build_model(urdf_string(morph, variant), kind, morphology=morph, variant=variant)
+    # the XML from the URDF cache (avianid.model.urdf_cache): yourdfpy only on a miss
+    return build_model(cached_urdf_string(morph, variant), kind, morphology=morph, variant=variant)
 
 
 def load_urdf(path: str | Path, kind: str = "ground") -> BirdModel:

@@ -20,12 +20,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy
 
 from ..conventions import FRAME_FRONT_TOE, FRAME_REAR_TOE, G
 from ..errors import InputError, UnknownNameError
+
+if TYPE_CHECKING:  # yourdfpy (and trimesh under it) load only when a URDF is built
+    import yourdfpy
 
 TOY_JOINTS: tuple[str, ...] = ("ankle", "leg", "hip")
 """Joint names of the toy jumper, in chain order from the foot."""
@@ -86,6 +89,8 @@ def _origin(x: float = 0.0, y: float = 0.0) -> np.ndarray:
 
 
 def _box_visual(name: str, size, x: float, y: float = 0.0, rgba=(0.5, 0.5, 0.5, 1.0)):
+    import yourdfpy
+
     return yourdfpy.Visual(
         name=name,
         origin=_origin(x, y),
@@ -103,6 +108,8 @@ def toy_jumper_urdf(jumper: ToyJumper = ToyJumper()) -> yourdfpy.URDF:
     The planar root joint is not part of the URDF; the model layer adds it when it
     builds the Pinocchio model (root = JointModelComposite(PX, PY, RZ)).
     """
+    import yourdfpy
+
     L = jumper.foot_length_m
     xa, xc = jumper.rear_toe_x_m, jumper.front_toe_x_m
     m, inertia = jumper.body_mass_kg, jumper.body_inertia_kg_m2

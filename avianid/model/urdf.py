@@ -33,14 +33,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy as yd
 
 from .. import conventions as cv
 from .._paths import URDF_DIR
 from ..errors import InputError
 from .morphology import Morphology
+
+if TYPE_CHECKING:  # yourdfpy (trimesh under it) loads only when a URDF is generated
+    import yourdfpy as yd
 
 FOOT_MODELS: tuple[str, ...] = ("rigid", "articulated")
 FRAME_MID_TOE = "mid_toe"
@@ -134,6 +137,8 @@ def _cylinder_inertia(mass: float, length: float, radius: float, axis: int) -> n
 
 
 def _material(name: str, rgba) -> yd.Material:
+    import yourdfpy as yd
+
     return yd.Material(name=name, color=yd.Color(rgba=np.array(rgba, dtype=float)))
 
 
@@ -147,6 +152,8 @@ _MATERIALS = {
 
 def _rod_visual(name: str, length: float, radius: float, axis: np.ndarray, material: str):
     """A cylinder from the link origin along unit ``axis`` (x or ±z) of ``length``."""
+    import yourdfpy as yd
+
     if abs(axis[0]) > 0.5:
         rot = _ROT_Z_TO_X
     else:
@@ -160,12 +167,16 @@ def _rod_visual(name: str, length: float, radius: float, axis: np.ndarray, mater
 
 
 def _frame(name: str, parent: str, xyz) -> tuple[yd.Link, yd.Joint]:
+    import yourdfpy as yd
+
     return (yd.Link(name=name),
             yd.Joint(name=f"{name}_fixed", type="fixed", parent=parent, child=name,
                      origin=_tf(xyz)))
 
 
 def _revolute(name, parent, child, xyz, axis, lower, upper) -> yd.Joint:
+    import yourdfpy as yd
+
     return yd.Joint(name=name, type="revolute", parent=parent, child=child, origin=_tf(xyz),
                     axis=np.array(axis, dtype=float),
                     limit=yd.Limit(effort=1000.0, velocity=1000.0, lower=float(lower),
@@ -212,6 +223,8 @@ def _mass_split(morph: Morphology, variant: ModelVariant) -> dict[str, float]:
 
 def build_robot(morph: Morphology, variant: ModelVariant = ModelVariant()) -> yd.Robot:
     """The yourdfpy Robot (object model) of one species variant."""
+    import yourdfpy as yd
+
     if variant.slenderness is not None:
         morph = morph.with_slenderness(variant.slenderness)
     masses = _mass_split(morph, variant)
@@ -325,6 +338,8 @@ def build_robot(morph: Morphology, variant: ModelVariant = ModelVariant()) -> yd
 
 def _segment_link(name: str, x0: float, x1: float, mass: float) -> yd.Link:
     """A foot segment from x0 to x1 along its frame's x axis (x0 < x1), CoM at mid-length."""
+    import yourdfpy as yd
+
     length = x1 - x0
     inertial = None
     if mass > 0:
@@ -364,6 +379,7 @@ def _articulated_foot(morph: Morphology, foot_mass: float, links: list, joints: 
 
 def urdf_string(morph: Morphology, variant: ModelVariant = ModelVariant()) -> str:
     """The URDF XML of one species variant (deterministic: same input, same bytes)."""
+    import yourdfpy as yd
     from lxml import etree  # yourdfpy's own XML backend
 
     urdf = yd.URDF(robot=build_robot(morph, variant), build_scene_graph=False,

@@ -51,7 +51,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import trapezoid
 
 from ..conventions import G
 from ..errors import InputError, SimulationError, UnknownNameError
@@ -167,6 +166,8 @@ def impulse_cop(t: np.ndarray, force_y: np.ndarray, moment_z: np.ndarray, t_from
     sel = (t >= t_from) & (t <= t_to)
     if sel.sum() < 2:
         return None
+    from scipy.integrate import trapezoid
+
     fy = trapezoid(np.asarray(force_y, dtype=float)[sel], t[sel])
     mz = trapezoid(np.asarray(moment_z, dtype=float)[sel], t[sel])
     return float(mz / fy) if fy > 0 else None
