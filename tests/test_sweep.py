@@ -429,25 +429,32 @@ def test_ground_case_matches_a_direct_simulation():
     assert out["total_mass_kg"] == pytest.approx(load_species("guinea_fowl").mass_kg)
 
 
-def test_ground_case_integrator_is_the_ground_jobs_choice():
-    """A case that leaves ``integrator`` unset runs what the ground job would choose
-    (GroundOptions.resolved_integrator): rk4 for the paper's kinematic model (ids as before),
-    adaptive for a dynamic run; a case that sets it keeps it."""
+def test_ground_case_integrator_defaults_to_adaptive_in_a_sweep():
+    """A case that leaves ``integrator`` unset runs the adaptive integrator (the sweep's
+    default, whatever the single job would choose); a case that sets it keeps it."""
     from avianid.jobs.ground import GroundOptions
-    from avianid.jobs.inputs import ModelOptions
+    from avianid.studies.sweep.spec import SWEEP_INTEGRATOR
 
+    assert SWEEP_INTEGRATOR == "adaptive"
     spec = sweep.spec_from_dict({"job": "ground", "base": {"kinematics": "synthetic"},
                                  "case": [{}, {"actuation": "elastic", "joint_stiffness": 1e3},
                                           {"foot": "articulated"},
-                                          {"foot": "articulated", "integrator": "rk4"}]})
-    assert [c.params["integrator"] for c in spec.cases] == ["rk4", "adaptive", "adaptive", "rk4"]
-    assert GroundOptions(model=ModelOptions(foot="articulated")).resolved_integrator() == "adaptive"
-    # the kinematic case's parameters (and so its id) are those of an explicit rk4 case
+                                          {"foot": "articulated", "integrator": "rk4"},
+                                          {"integrator": "rk4"}]})
+    assert [c.params["integrator"] for c in spec.cases] == [
+        "adaptive", "adaptive", "adaptive", "rk4", "rk4"]
+    assert GroundOptions().resolved_integrator() == "rk4"  # the single job's default stays
+    # the unset case's parameters (and so its id) are those of an explicit adaptive case
     explicit = sweep.spec_from_dict({"job": "ground", "base": {"kinematics": "synthetic",
-                                                               "integrator": "rk4"},
+                                                               "integrator": "adaptive"},
                                      "case": [{}]})
     assert explicit.cases[0].case_id == spec.cases[0].case_id
     assert "integrator" in spec.swept
+    # and the case runs it: the adaptive integrator's evaluation count, not RK4's
+    rec = sweep.run_case("ground", spec.cases[0].params)
+    rk4 = sweep.run_case("ground", spec.cases[4].params)
+    assert rec["status"] == rk4["status"] == "ok"
+    assert rec["outputs"]["dynamics_evaluations"] < rk4["outputs"]["dynamics_evaluations"] / 2
 
 
 def test_bench_sweep_reports_rates():

@@ -95,12 +95,6 @@ __all__ = ["DEFAULT_SPECIES", "DEFAULT_TRIALS", "ModelOptions", "job_bird", "job
 SUPPORT_TOLERANCE_M = 1e-3
 
 
-def _support_height(bird: BirdModel, data) -> float:
-    f = bird.frames
-    names = [n for n in ("perch_contact", "rear_toe", "front_toe") if n in f]
-    return min(float(data.oMf[f[n]].translation[1]) for n in names)
-
-
 def check_motion(bird: BirdModel, traj, source: str) -> None:
     """Refuse a sampled motion (``traj``: the trajectory at the job's own sampling) whose
     joints leave the model's ranges between the file's knots (a spline overshoot), or that
@@ -127,12 +121,18 @@ def check_motion(bird: BirdModel, traj, source: str) -> None:
     model, data = bird.model, bird.model.createData()
     legs = [n for n in ("ankle", "knee", "hip") if model.existJointName(n)]
     step = max(1, len(q) // 2000)
+    # the configurations as bird.configuration builds them, all at once; only the joint and
+    # support-frame placements read below are computed (the same arithmetic as a full
+    # framesForwardKinematics, a fraction of the cost in a sweep's per-case budget)
+    configurations = np.zeros((len(q), model.nq))
+    configurations[:, [bird.joint_q_index(n) for n in names]] = q
+    leg_ids = [(n, model.getJointId(n)) for n in legs]
+    support = [bird.frames[n] for n in ("perch_contact", "rear_toe", "front_toe") if n in bird.frames]
     for i in range(0, len(q), step):
-        pin.framesForwardKinematics(model, data,
-                                    bird.configuration(dict(zip(names, q[i], strict=True))))
-        ground = _support_height(bird, data)
-        for n in legs:
-            y = float(data.oMi[model.getJointId(n)].translation[1])
+        pin.forwardKinematics(model, data, configurations[i])
+        ground = min(float(pin.updateFramePlacement(model, data, f).translation[1]) for f in support)
+        for n, jid in leg_ids:
+            y = float(data.oMi[jid].translation[1])
             if y < ground - SUPPORT_TOLERANCE_M:
                 raise InputError(
                     f"the {n} goes {1e3 * (ground - y):.1f} mm below the support at t = "

@@ -44,7 +44,9 @@ def main_sweep(spec_path: str | Path, workers: int | None = None,
     elif not quiet:
         print(f"{spec.job} sweep {spec.source}: {report.n_cases} cases, {report.ran} run "
               f"({report.backend}), {report.skipped} already done, {report.failed} failed, "
-              f"{report.not_run} not run; {report.elapsed_s:.1f} s")
+              f"{report.not_run} not run; {report.elapsed_s:.1f} s"
+              + (f", {rate:.2f} cases/s per worker" if (rate := report.cases_per_s_per_worker)
+                 else ""))
         print(f"table: {Path(report.out_dir) / 'table.csv'}")
         for p in report.problems:
             print(f"  problem: {p}")

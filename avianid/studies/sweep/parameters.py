@@ -214,8 +214,8 @@ _PARAMETER_LIST = (
               "number", default="firm", unit="N/m"),
     Parameter("integrator", "str", ("ground",),
               "'rk4' (fixed step, the paper's) or 'adaptive' (Dormand-Prince with contact "
-              "events); default: rk4 for the paper's kinematic model, adaptive for a dynamic "
-              "run (pd / elastic joints, articulated foot, aerodynamics), which is stiff",
+              "events; implicit Radau for a dynamic run: pd / elastic joints, articulated "
+              "foot); default in a sweep: adaptive",
               choices=INTEGRATORS),
     Parameter("friction", "str", ("ground",),
               "toe friction law: 'paper' (the damper while below the surface, the paper's), "

@@ -33,7 +33,8 @@ from .spec import SweepCase, SweepSpec
 class SweepReport:
     """What a sweep run did: counts of cases (``ran`` = run now, ``skipped`` = already done,
     ``failed`` = status error among all cases, ``not_run`` = lost to a broken worker or an
-    interruption), the output directory and wall time [s]."""
+    interruption), the output directory, wall time [s] and the number of workers that ran
+    the cases (1 in this process; None when unknown, e.g. a cluster that did not say)."""
 
     out_dir: str
     n_cases: int
@@ -44,15 +45,25 @@ class SweepReport:
     elapsed_s: float
     backend: str
     problems: tuple[str, ...] = field(default=())
+    workers: int | None = None
 
     @property
     def ok(self) -> bool:
         return self.failed == 0 and self.not_run == 0
 
+    @property
+    def cases_per_s_per_worker(self) -> float | None:
+        """Cases run now per second of wall time per worker (starting the pool included);
+        None if no case ran or the worker count is unknown."""
+        if not self.ran or not self.workers or self.elapsed_s <= 0:
+            return None
+        return self.ran / self.elapsed_s / self.workers
+
     def to_dict(self) -> dict:
         return {"out_dir": self.out_dir, "n_cases": self.n_cases, "ran": self.ran,
                 "skipped": self.skipped, "failed": self.failed, "not_run": self.not_run,
-                "elapsed_s": self.elapsed_s, "backend": self.backend,
+                "elapsed_s": self.elapsed_s, "backend": self.backend, "workers": self.workers,
+                "cases_per_s_per_worker": self.cases_per_s_per_worker,
                 "problems": list(self.problems), "table": str(Path(self.out_dir) / "table.csv")}
 
 
@@ -150,6 +161,10 @@ def _run_dask(job, todo, sink, address: str, problems: list):
         raise InputError(f"cannot connect to the Dask scheduler: {err}", field="scheduler",
                          value=address) from err
     with client:
+        try:
+            n_workers = len(client.scheduler_info().get("workers", {})) or None
+        except Exception:  # noqa: BLE001 - the count only labels the rate
+            n_workers = None
         # keys from case ids: resubmitting a case the cluster already holds reuses it
         futures = {client.submit(run_case, job, c.params, c.case_id,
                                  key=f"avianid-case-{c.case_id}", pure=False): c
@@ -161,6 +176,7 @@ def _run_dask(job, todo, sink, address: str, problems: list):
                 problems.append(f"case {futures[fut].index + 1}: {type(err).__name__}: {err}")
                 continue
             sink(futures[fut], rec)
+    return n_workers
 
 
 def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = None,
@@ -214,19 +230,20 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
             bar.update(failed=rec["status"] != "ok")
 
         problems: list[str] = []
+        n_workers: int | None = None
         if not todo:
             backend = "none"
         elif scheduler:
             backend = f"dask {scheduler}"
-            _run_dask(spec.job, todo, sink, scheduler, problems)
+            n_workers = _run_dask(spec.job, todo, sink, scheduler, problems)
         else:
             n = (os.cpu_count() or 1) if workers is None else workers
             n = min(n, len(todo))
             if n == 0:
-                backend = "serial"
+                backend, n_workers = "serial", 1
                 _run_serial(spec.job, todo, sink)
             else:
-                backend = f"{n} local process{'es' if n > 1 else ''}"
+                backend, n_workers = f"{n} local process{'es' if n > 1 else ''}", n
                 _run_pool(spec.job, todo, sink, n, problems)
         write_table(spec, out)
         records = [read_case(out, c.case_id) for c in spec.cases]
@@ -234,7 +251,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
     not_run = sum(1 for r in records if r is None)
     return SweepReport(out_dir=str(out), n_cases=len(spec.cases), ran=ran, skipped=skipped,
                        failed=failed, not_run=not_run, elapsed_s=time.perf_counter() - t0,
-                       backend=backend, problems=tuple(problems))
+                       backend=backend, problems=tuple(problems), workers=n_workers)
 
 
 def default_out_dir(spec_path: str | Path) -> Path:

@@ -20,10 +20,11 @@ With both ``[[case]]`` and ``[grid]`` every listed case is combined with every g
 Every key is checked against :data:`~.parameters.PARAMETERS` (type, range, which jobs accept
 it) before any case runs; an error names the key (``InputError.field``) and the spec file.
 
-A ground case that does not set ``integrator`` gets the one the ground job would choose
-(:meth:`avianid.jobs.ground.GroundOptions.resolved_integrator`: rk4 for the paper's
-kinematic model, adaptive for a dynamic run), written into its parameters, so the table
-and the id say which integrator ran.
+A ground case that does not set ``integrator`` runs the adaptive one (:data:`SWEEP_INTEGRATOR`:
+Dormand-Prince for the paper's kinematic model, Radau for a dynamic run; a sweep runs many
+cases, and the adaptive integrator is several times faster than RK4 at errors well below
+RK4's at the paper's step), written into its parameters, so the table and the id say which
+integrator ran; a case that names an integrator keeps it.
 
 Each case has a deterministic id: a hash of the job name, the canonical JSON of all its
 parameters (the job's defaults filled in) and the SHA-256 of the species and kinematics
@@ -125,15 +126,18 @@ def _check_wing_columns(cases, source: str) -> None:
                              "wings = false", source=source, field="wings", value=True)
 
 
+SWEEP_INTEGRATOR = "adaptive"
+"""The integrator of a ground case that names none (the single ground job's default is rk4
+for the paper's kinematic model: :meth:`avianid.jobs.ground.GroundOptions.resolved_integrator`)."""
+
+
 def _resolve_integrators(job: str, points: list[dict]) -> None:
-    """Fill in the ground job's own choice where a case leaves ``integrator`` unset."""
+    """Fill in :data:`SWEEP_INTEGRATOR` where a ground case leaves ``integrator`` unset."""
     if job != "ground":
         return
-    from .cases import ground_options
-
     for params in points:
         if params["integrator"] is None:
-            params["integrator"] = ground_options(params).resolved_integrator()
+            params["integrator"] = SWEEP_INTEGRATOR
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,8 @@ def bench_sweep(n_cases: int = 16, workers: Iterable[int] = (1, 2), *,
     """Cases per second of an ``n_cases`` sweep on local process pools of each size in
     ``workers`` (fresh output directory each time; wall time includes starting the pool).
     Returns {"job", "n_cases", "cpu_count", "kinematics", "runs": [{"workers", "wall_s",
-    "cases_per_s", "mean_case_s"}], "speedup": {N: rate_N / rate_first}}; ``mean_case_s``
+    "cases_per_s", "cases_per_s_per_worker", "mean_case_s"}], "speedup": {N: rate_N /
+    rate_first}} (workers=0: in this process, one worker); ``mean_case_s``
     is the mean time inside the case function (so wall_s - n_cases * mean_case_s / N is
     the overhead: starting the pool, imports, model building is inside)."""
     spec = bench_spec(n_cases, job)
@@ -54,6 +55,7 @@ def bench_sweep(n_cases: int = 16, workers: Iterable[int] = (1, 2), *,
                 why = bad["error"]["message"] if bad else "; ".join(rep.problems)
                 raise AvianidError(f"benchmark sweep failed: {why}")
             runs.append({"workers": n, "wall_s": wall, "cases_per_s": n_cases / wall,
+                         "cases_per_s_per_worker": n_cases / wall / max(n, 1),
                          "mean_case_s": sum(r["elapsed_s"] for r in recs) / n_cases})
     first = runs[0]["cases_per_s"] if runs else float("nan")
     return {"job": job, "n_cases": n_cases, "cpu_count": os.cpu_count(),
