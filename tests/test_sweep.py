@@ -462,7 +462,23 @@ def test_bench_sweep_reports_rates():
     (run,) = res["runs"]
     assert res["n_cases"] == 3 and run["workers"] == 0
     assert run["cases_per_s"] == pytest.approx(3 / run["wall_s"])
+    assert run["cases_per_s_per_worker"] == run["cases_per_s"]  # in-process: one worker
     assert res["speedup"] == {0: 1.0}
+
+
+def test_sweep_report_gives_cases_per_second_per_worker(tmp_path):
+    spec = sweep.spec_from_dict({"job": "perch", "base": {"kinematics": "synthetic",
+                                                          "n_samples": 201},
+                                 "grid": {"cog_shift_m": [0.0, 0.001]}})
+    rep = sweep.run_sweep(spec, tmp_path / "a", workers=0, progress=False)
+    d = rep.to_dict()
+    assert rep.workers == d["workers"] == 1
+    assert d["cases_per_s_per_worker"] == pytest.approx(2 / rep.elapsed_s)
+    again = sweep.run_sweep(spec, tmp_path / "a", workers=0, progress=False)
+    assert again.ran == 0 and again.cases_per_s_per_worker is None  # nothing ran: no rate
+    pool = sweep.run_sweep(spec, tmp_path / "b", workers=2, progress=False)
+    assert pool.workers == 2
+    assert pool.cases_per_s_per_worker == pytest.approx(2 / pool.elapsed_s / 2)
 
 
 KINEMATICS_CSV = """# species: Geopelia cuneata

@@ -4,7 +4,10 @@
   adaptive integrator, each compared with a reference run (RK4 at 2.5e-6 s): wall time,
   dynamics evaluations, microseconds per evaluation, take-off speed and angle errors.
 * Inverse dynamics: samples per second of the perch job's RNEA pass on the dove trial.
-* Sweeps: cases per second of a 16-case ground sweep on 1 and 2 local workers.
+* Sweeps: cases per second of a 16-case ground sweep on 1 and 2 local workers, and per
+  worker (``sweep_cases_per_s_per_worker``: the 1-worker pool, starting it included).
+* Start-up (:mod:`avianid.studies.bench_startup`): ``import avianid``, ``avianid perch``
+  on the dove trial and ``import pinocchio, numpy``, each in fresh interpreters (medians).
 * Dynamic runs (joint actuation, articulated foot): the same trial with PD joints
   (K_p = 1e4 N m/rad), series-elastic joints (10 m g L_max per rad) and the articulated
   foot, on the implicit Radau integrator: wall time, evaluations and the take-off change
@@ -102,26 +105,54 @@ def bench_inverse(repeats: int = 5, trial: str = DEFAULT_TRIALS["perch"]) -> dic
             "inverse_dynamics_samples_per_s": traj.t.size / wall}
 
 
-def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True) -> dict:
-    out = {}
+HEADLINE_FIELDS = (
+    "rk4_wall_s", "rk4_us_per_evaluation", "fast_wall_s", "fast_speedup_vs_rk4",
+    "fast_take_off_speed_rel_error", "fast_take_off_angle_error_deg",
+    "inverse_dynamics_samples_per_s", "import_s", "perch_cli_wall_s", "python_pinocchio_import_s",
+    "dynamic_pd_wall_s", "dynamic_elastic_wall_s", "dynamic_articulated_wall_s",
+    "sweep_cases_per_s_per_worker",
+)
+"""The top-level numbers of one ``avianid bench --json`` run ("fast": the adaptive
+integrator; its errors are against RK4 at 2.5e-6 s).  A part skipped (``--no-sweep``,
+``--no-dynamic``) leaves its fields None."""
+
+_DYNAMIC_FIELDS = {"dynamic_pd_wall_s": "pd_kp_1e4", "dynamic_elastic_wall_s": "elastic_10_mgl",
+                   "dynamic_articulated_wall_s": "articulated_foot"}
+
+
+def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
+              sweep_cases: int = 16, startup_runs: int = 7) -> dict:
+    """Every measurement of ``avianid bench`` in one run: the :data:`HEADLINE_FIELDS` at the
+    top level, the details under "ground", "inverse", "startup", "sweep" and "dynamic".
+    ``sweep_cases`` / ``startup_runs``: the sweep's size and the fresh-interpreter runs
+    per start-up figure (smaller: a quicker, noisier bench)."""
+    from .bench_startup import bench_startup
+
+    out = dict.fromkeys(HEADLINE_FIELDS)
     g = bench_ground(repeats)
     inv = bench_inverse(max(repeats, 3))
     out.update({k: g[k] for k in ("rk4_wall_s", "rk4_us_per_evaluation", "fast_wall_s",
                                   "fast_speedup_vs_rk4", "fast_take_off_speed_rel_error",
                                   "fast_take_off_angle_error_deg")})
     out["inverse_dynamics_samples_per_s"] = inv["inverse_dynamics_samples_per_s"]
+    start = bench_startup(startup_runs)
+    out.update({k: start[k] for k in ("import_s", "perch_cli_wall_s", "python_pinocchio_import_s")})
     out["ground"] = g
     out["inverse"] = inv
+    out["startup"] = start
     if sweep:
         from .sweep import bench_sweep
 
-        sw = bench_sweep(16, (1, 2))
+        sw = bench_sweep(sweep_cases, (1, 2))
         out["sweep"] = sw
         rates = {r["workers"]: r["cases_per_s"] for r in sw["runs"]}
         out["sweep_cases_per_s_1_worker"] = rates.get(1)
         out["sweep_cases_per_s_2_workers"] = rates.get(2)
+        out["sweep_cases_per_s_per_worker"] = next(
+            r["cases_per_s_per_worker"] for r in sw["runs"] if r["workers"] == 1)
     if dynamic:
         out["dynamic"] = bench_dynamic()
+        out.update({k: out["dynamic"][name]["wall_s"] for k, name in _DYNAMIC_FIELDS.items()})
     out["note"] = ("best of repeated runs on a shared machine; compare ratios within one run")
     return out
 
@@ -147,9 +178,16 @@ def format_bench(r: dict) -> str:
         f"inverse dynamics (dove perch trial, nv = {inv['nv']}): "
         f"{inv['inverse_dynamics_samples_per_s']:,.0f} samples/s",
     ]
+    if "startup" in r:
+        st = r["startup"]
+        lines.append(f"start-up (median of {st['runs']} fresh interpreters): import avianid "
+                     f"{st['import_s']:.2f} s; avianid perch --json {st['perch_cli_wall_s']:.2f} s "
+                     f"= {st['perch_over_pinocchio_import']:.2f} x python -c 'import pinocchio, "
+                     f"numpy' ({st['python_pinocchio_import_s']:.2f} s)")
     if "sweep" in r:
-        lines += [f"sweep (16 ground cases): {run['workers']} worker(s) "
-                  f"{run['cases_per_s']:.2f} cases/s" for run in r["sweep"]["runs"]]
+        lines += [f"sweep ({r['sweep']['n_cases']} ground cases): {run['workers']} worker(s) "
+                  f"{run['cases_per_s']:.2f} cases/s, {run['cases_per_s_per_worker']:.2f} per worker"
+                  for run in r["sweep"]["runs"]]
     lines += [f"dynamic run {name:17s}: {d['wall_s']:.2f} s, {d['dynamics_evaluations']} "
               f"evaluations (Radau); take-off {100 * d['take_off_speed_change']:+.3f} %, "
               f"{d['take_off_angle_change_deg']:+.3f} deg vs kinematic"

@@ -454,9 +454,19 @@ STEPS = (("stability map", stability_map_rows), ("analytical jumpers", analytic_
          ("diamond dove perch", dove_rows))
 
 
-def run_reproduction(*, progress: bool = True) -> Reproduction:
-    rep = Reproduction()
+def run_reproduction(*, progress: bool = True, workers: int | None = None) -> Reproduction:
+    """Every study of the report.  ``workers``: worker processes for the independent
+    simulations (:mod:`avianid.studies.reproduce_parallel`; the same rows); None: one per
+    CPU; 0 or 1: everything in this process, in turn."""
+    import os
+
+    workers = (os.cpu_count() or 1) if workers is None else workers
     bar = _Progress(8, enabled=progress)
+    if workers > 1:
+        from .reproduce_parallel import run_parallel
+
+        return run_parallel(bar, STEPS, workers)
+    rep = Reproduction()
 
     def timed(label: str, fn, *args, bar_label: str | None = None):
         t0 = time.perf_counter()

@@ -246,9 +246,12 @@ def add_causes(rep: Reproduction, runs: _Runs) -> None:
         rep.rows[i] = replace(row, cause=cause)
 
 
-def causes_and_friction(rep: Reproduction, bird, trial) -> None:
-    """The friction-law comparison (``rep.results["friction_laws"]``) and every row's cause."""
-    runs = _Runs(bird, trial)
+def causes_and_friction(rep: Reproduction, bird, trial, *, runs: _Runs | None = None) -> None:
+    """The friction-law comparison (``rep.results["friction_laws"]``) and every row's cause.
+
+    runs: the runs' table, possibly holding runs made elsewhere (the parallel reproduction's
+        workers); the ones it lacks are run here."""
+    runs = _Runs(bird, trial) if runs is None else runs
     paper = rep.results["ground"][1]
     runs.cache[(None, "paper", "firm")] = (bird, paper["firm"].simulation)
     rep.results["friction_laws"] = friction_law_comparison(runs, paper)

@@ -15,7 +15,8 @@ from .reproduce import Reproduction, report_markdown, run_reproduction
 
 
 def write_reproduction(out: str | Path, *, max_frames: int = 120,
-                       progress: bool = True, force: bool = False) -> Reproduction:
+                       progress: bool = True, force: bool = False,
+                       workers: int | None = None) -> Reproduction:
     """Reproduce the paper on the bundled data and write everything into ``out``.
 
     out: the output directory, replaced whole (untouched when anything fails).
@@ -23,6 +24,8 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
     progress: print a progress bar on stderr.
     force: replace an existing ``out`` that is not an avianid result (else refused before
         the work starts).
+    workers: worker processes for the studies (None: one per CPU; 0: none), as
+        :func:`avianid.studies.reproduce.run_reproduction`.
     Returns the :class:`avianid.studies.reproduce.Reproduction` (its ``timings_s`` gain
     the file-writing time).
     """
@@ -31,8 +34,8 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
     from ..viz.jobs import figures_for_job
 
     check_output(out, force=force)
+    rep = run_reproduction(progress=progress, workers=workers)
     t0 = time.perf_counter()
-    rep = run_reproduction(progress=progress)
     files: list[str] = []
     with staged_output(out, job="reproduce", force=force) as stage:
         def rel(paths):
@@ -67,8 +70,7 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
             rel([write_static_html(replay_from_simulation(runs[k].bird, runs[k].simulation,
                                                           label=f"guinea fowl, {k} ground"),
                                    html / f"ground_guinea_fowl_{k}.html", style)])
-        rep.timings_s["figures, tables and replays"] = time.perf_counter() - t0 - sum(
-            rep.timings_s.values())
+        rep.timings_s["figures, tables and replays"] = time.perf_counter() - t0
         rows = [dict(r.__dict__) for r in rep.rows]
         rel([write_json(stage / "report.json", {"rows": rows, "timings_s": rep.timings_s}),
              write_json(stage / "joint_compliance.json",

@@ -1,0 +1,60 @@
+"""``avianid bench``: one run reports every headline figure, each finite and consistent with
+the details it is made from (timings are reported, never asserted: the machine is shared)."""
+
+import math
+import statistics
+
+import pytest
+
+from avianid.studies import bench
+from avianid.studies.bench_startup import COMMANDS, bench_startup
+
+
+@pytest.fixture(scope="module")
+def quick_bench():
+    # the cheap mode: one repeat, a 2-case sweep, one fresh interpreter per start-up figure
+    return bench.run_bench(repeats=1, sweep_cases=2, startup_runs=1)
+
+
+def test_bench_reports_every_headline_field_finite(quick_bench):
+    d = quick_bench
+    assert set(bench.HEADLINE_FIELDS) <= set(d)
+    assert len(bench.HEADLINE_FIELDS) == 14
+    for key in bench.HEADLINE_FIELDS:
+        assert isinstance(d[key], float) and math.isfinite(d[key]), key
+        if not key.endswith("_error") and not key.endswith("_error_deg"):
+            assert d[key] > 0, key
+
+
+def test_bench_fields_are_the_details_they_summarise(quick_bench):
+    d = quick_bench
+    g = d["ground"]
+    assert d["fast_speedup_vs_rk4"] == pytest.approx(d["rk4_wall_s"] / d["fast_wall_s"])
+    assert d["rk4_us_per_evaluation"] == pytest.approx(1e6 * g["rk4_wall_s"] / g["rk4_dynamics_evaluations"])
+    # the adaptive integrator against RK4 at 2.5e-6 s (the issue's bar: 0.01 %, 0.01 deg; here
+    # the looser accuracy target, 0.1 % and 0.1 deg, so the test does not pin tolerances)
+    assert d["fast_take_off_speed_rel_error"] < 1e-3 and d["fast_take_off_angle_error_deg"] < 0.1
+    assert g["reference"]["dt_s"] == 2.5e-6
+    for key, name in (("dynamic_pd_wall_s", "pd_kp_1e4"), ("dynamic_elastic_wall_s", "elastic_10_mgl"),
+                      ("dynamic_articulated_wall_s", "articulated_foot")):
+        assert d[key] == d["dynamic"][name]["wall_s"]
+    (one,) = [r for r in d["sweep"]["runs"] if r["workers"] == 1]
+    assert d["sweep_cases_per_s_per_worker"] == pytest.approx(d["sweep"]["n_cases"] / one["wall_s"])
+    for r in d["sweep"]["runs"]:
+        assert r["cases_per_s_per_worker"] == pytest.approx(r["cases_per_s"] / r["workers"])
+    st = d["startup"]
+    for key in ("import_s", "perch_cli_wall_s", "python_pinocchio_import_s"):
+        assert d[key] == st[key] == statistics.median(st["times_s"][key])
+    # a perch job imports avianid and pinocchio and then works: it cannot take less time
+    # than importing avianid alone (interleaved runs of the same interpreter)
+    assert st["perch_cli_wall_s"] > st["import_s"]
+    text = bench.format_bench(d)
+    assert "start-up" in text and "per worker" in text
+
+
+def test_startup_ratio_is_perch_over_the_pinocchio_import():
+    st = bench_startup(runs=1)
+    assert set(COMMANDS) <= set(st)
+    assert st["perch_over_pinocchio_import"] == pytest.approx(
+        st["perch_cli_wall_s"] / st["python_pinocchio_import_s"])
+    assert all(len(v) == 1 for v in st["times_s"].values())
