@@ -411,7 +411,7 @@ def test_ground_case_matches_a_direct_simulation():
     from avianid.simulate import SimulationSettings, simulate
 
     spec = sweep.spec_from_dict({"job": "ground", "base": {"kinematics": "synthetic",
-                                                           "dt": 1e-4},
+                                                           "dt": 1e-4, "integrator": "rk4"},
                                  "grid": {"stiffness": ["hard"]}})
     out = sweep.run_ground_case(spec.cases[0].params)
     bird = load_bird("guinea_fowl", "ground", wings=False)
