@@ -121,11 +121,11 @@ _DYNAMIC_FIELDS = {"dynamic_pd_wall_s": "pd_kp_1e4", "dynamic_elastic_wall_s": "
 
 
 def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
-              sweep_cases: int = 16, startup_runs: int = 7) -> dict:
+              sweep_cases: int = 16, startup_runs: int | None = None) -> dict:
     """Every measurement of ``avianid bench`` in one run: the :data:`HEADLINE_FIELDS` at the
     top level, the details under "ground", "inverse", "startup", "sweep" and "dynamic".
     ``sweep_cases`` / ``startup_runs``: the sweep's size and the fresh-interpreter runs
-    per start-up figure (smaller: a quicker, noisier bench)."""
+    per start-up figure (None: 2 ``repeats`` + 1; smaller: a quicker, noisier bench)."""
     from .bench_startup import bench_startup
 
     out = dict.fromkeys(HEADLINE_FIELDS)
@@ -135,7 +135,7 @@ def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
                                   "fast_speedup_vs_rk4", "fast_take_off_speed_rel_error",
                                   "fast_take_off_angle_error_deg")})
     out["inverse_dynamics_samples_per_s"] = inv["inverse_dynamics_samples_per_s"]
-    start = bench_startup(startup_runs)
+    start = bench_startup(2 * repeats + 1 if startup_runs is None else startup_runs)
     out.update({k: start[k] for k in ("import_s", "perch_cli_wall_s", "python_pinocchio_import_s")})
     out["ground"] = g
     out["inverse"] = inv

@@ -13,17 +13,30 @@ COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD = (4000.0, 40.0, 4.0)
 COMPLIANCE_PD_GAINS_N_M_PER_RAD = (1e2, 1e3, 3e3, 1e4, 1e5, 1e6)
 
 
-def compliance_rows(rep: Reproduction):
-    """Beyond the paper: PD and series-elastic joints, articulated foot, on
-    the bundled guinea fowl trial, firm ground (adaptive integrator)."""
-    from .joint_compliance import joint_compliance_experiment, pd_convergence_study
+def compliance_pd():
+    """The PD convergence study of the compliance rows."""
+    from .joint_compliance import pd_convergence_study
 
+    return pd_convergence_study(DEFAULT_TRIALS["ground"], gains_n_m_per_rad=COMPLIANCE_PD_GAINS_N_M_PER_RAD,
+                                feedforward=(False,))
+
+
+def compliance_experiment():
+    """The joint-compliance experiment (series-elastic joints, articulated foot) of the rows."""
+    from .joint_compliance import joint_compliance_experiment
+
+    return joint_compliance_experiment(DEFAULT_TRIALS["ground"],
+                                       joint_stiffness_over_mgl=COMPLIANCE_JOINT_STIFFNESS_OVER_MGL,
+                                       foot_stiffness_n_m_per_rad=COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD)
+
+
+def compliance_rows(rep: Reproduction, pd: dict | None = None, doc: dict | None = None):
+    """Beyond the paper: PD and series-elastic joints, articulated foot, on
+    the bundled guinea fowl trial, firm ground (adaptive integrator).  ``pd`` / ``doc``:
+    :func:`compliance_pd` / :func:`compliance_experiment` if already run (in parallel)."""
     sec = "beyond the paper: joint actuation and an articulated foot (sec. 3, 4.1, 5), guinea fowl, firm"
-    pd = pd_convergence_study(DEFAULT_TRIALS["ground"], gains_n_m_per_rad=COMPLIANCE_PD_GAINS_N_M_PER_RAD,
-                              feedforward=(False,))
-    doc = joint_compliance_experiment(DEFAULT_TRIALS["ground"],
-                                      joint_stiffness_over_mgl=COMPLIANCE_JOINT_STIFFNESS_OVER_MGL,
-                                      foot_stiffness_n_m_per_rad=COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD)
+    pd = compliance_pd() if pd is None else pd
+    doc = compliance_experiment() if doc is None else doc
     rep.results["pd_convergence"] = pd
     rep.results["compliance"] = doc
     rigid = doc["rigid"]

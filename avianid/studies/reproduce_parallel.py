@@ -2,7 +2,8 @@
 
 The reproduction's work is dozens of independent simulations: the three paper runs, the
 step-halving and inertial-variant runs, the kinematic modulations, the dynamic (joint
-actuation, articulated foot) runs and the friction-law and cause runs.  Here they are
+actuation, articulated foot: the PD study and the compliance experiment, two tasks) runs
+and the friction-law and cause runs.  Here they are
 tasks on a pool of spawned worker processes (:class:`concurrent.futures.ProcessPoolExecutor`)
 while this process does the light studies (stability map, analytical jumpers, dove
 perch); then the rows are put together in the report's order and every row's cause is
@@ -25,6 +26,7 @@ from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import load_bird
 from .report_rows import Reproduction
 from .reproduce_causes import FRICTION_LAWS, SENSITIVITY_VARIANTS, _Runs, causes_and_friction
+from .reproduce_compliance import compliance_experiment, compliance_pd, compliance_rows
 
 
 def _guinea_fowl():
@@ -45,8 +47,10 @@ def _section(name: str, ground=None):
         r.numerics_rows(rep, ground[0], _guinea_fowl()[1])
     elif name == "modulation":
         r.modulation_rows(rep, *_guinea_fowl())
-    elif name == "compliance":
-        r.compliance_rows(rep)
+    elif name == "compliance pd":
+        rep.results["pd_convergence"] = compliance_pd()
+    elif name == "compliance experiment":
+        rep.results["compliance"] = compliance_experiment()
     else:  # pragma: no cover - a programming error
         raise ValueError(name)
     return rep.rows, rep.results, time.perf_counter() - t0
@@ -83,7 +87,7 @@ def run_parallel(bar, light_steps, workers: int) -> Reproduction:
     cause_time = 0.0
     ctx = multiprocessing.get_context("spawn")  # no copy of this process's threads or locks
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        queue = [("compliance",), ("guinea fowl",), ("modulation",)]
+        queue = [("compliance pd",), ("compliance experiment",), ("guinea fowl",), ("modulation",)]
         queue += [("cause", k) for k in cause_run_keys()]
         running: dict = {}
 
@@ -116,6 +120,11 @@ def run_parallel(bar, light_steps, workers: int) -> Reproduction:
     labels = {"guinea fowl": "guinea fowl, 3 stiffnesses", "numerics": "numerics and sensitivity",
               "modulation": "kinematic modulation",
               "compliance": "joint actuation and articulated foot"}
+    pd, experiment = sections.pop("compliance pd"), sections.pop("compliance experiment")
+    part = Reproduction()
+    t0 = time.perf_counter()
+    compliance_rows(part, pd[1]["pd_convergence"], experiment[1]["compliance"])
+    sections["compliance"] = (part.rows, part.results, pd[2] + experiment[2] + time.perf_counter() - t0)
     for name in ("guinea fowl", "numerics", "modulation", "compliance"):
         rows, results, seconds = sections[name]
         rep.rows += rows
