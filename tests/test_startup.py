@@ -45,11 +45,10 @@ def test_cli_parser_loads_no_heavy_package():
     assert _loaded("from avianid.cli import build_parser\nbuild_parser()") == []
 
 
-_PERCH = ("import contextlib, io\nfrom avianid.cli import main\n"
+_PERCH = ("import contextlib, io, json\nfrom avianid.cli import main\n"
           "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
           "    assert main(['perch', '--json']) == 0\n"
-          "assert json.loads(out.getvalue())['job'] == 'perch'\nimport json\n")
-_PERCH = "import json\n" + _PERCH
+          "assert json.loads(out.getvalue())['job'] == 'perch'\n")
 
 
 def test_perch_job_loads_no_urdf_writer_nor_matplotlib(tmp_path):
