@@ -19,7 +19,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.interpolate as si
 
 from ..errors import InputError, UnknownNameError
 from ._validate import _check_names, _check_time, _check_units, _frozen_array
@@ -32,6 +31,7 @@ from .splines import (
     _check_knots,
     _FunctionBlock,
     _interpolating_quintic,
+    _not_a_knot_block,
     _PolyBlock,
     _smoothing_quintic,
 )
@@ -185,6 +185,10 @@ class JointMotion:
         """
         t, q, names = _check_knots(t_knots, q_knots, joint_names, source, MIN_SPLINE_KNOTS,
                                    "a cubic spline")
+        if isinstance(bc_type, str) and bc_type == "not-a-knot":  # the files' case: no scipy
+            return cls([_not_a_knot_block(t, q)], names, units, hold_ends=hold_ends)
+        import scipy.interpolate as si
+
         try:
             spline = si.CubicSpline(t, q, axis=0, bc_type=bc_type)
         except ValueError as err:
