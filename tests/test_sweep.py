@@ -514,5 +514,7 @@ def test_kinematics_file_route_and_wing_columns(tmp_path):
     traj = motion.sample(np.linspace(0.0, 0.2, 201))
     ref = run_perch(load_bird("diamond_dove", "ground", wings=False), traj, 0.15).summary
     assert out["toe_off_time_s"] == 0.15
-    for key, value in ref.items():
+    scalars = {k: v for k, v in ref.items() if not isinstance(v, dict)}
+    assert set(ref) - set(scalars) == {"sign_changes"}  # nested: the single job's JSON only
+    for key, value in scalars.items():
         assert out[key] == pytest.approx(value, rel=1e-12, nan_ok=True), key

@@ -108,7 +108,8 @@ def run_perch_case(params: Mapping[str, Any]) -> dict[str, float]:
     params: every perch parameter of the case.
     """
     res = perch_case_result(params)
-    out = {k: float(v) for k, v in res.summary.items()}
+    # the scalar columns (the nested sign-change detail stays in the single perch job's JSON)
+    out = {k: float(v) for k, v in res.summary.items() if not isinstance(v, dict)}
     out["total_mass_kg"] = float(res.bird.total_mass_kg)
     out["leg_length_max_m"] = float(res.bird.morphology.leg_length_max_m)
     return out
