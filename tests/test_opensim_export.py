@@ -190,7 +190,7 @@ def test_ground_export_carries_the_toe_forces(tmp_path):
     assert {"external_loads", "external_loads_data"} <= set(info["files"])
     s = job.result.simulation
     loads = read_mot(d / info["files"]["external_loads_data"], in_degrees=False)
-    fy = sum(loads.column(f"{c}_vy") for c in s.contact_names)
+    fy = sum(loads.column(f"{c}_force_vy") for c in s.contact_names)
     np.testing.assert_allclose(fy, np.interp(loads.t, s.t, s.grf[:, 1]), rtol=0,
                                atol=1e-6 * s.total_mass_kg * G)
     t, out = _tool_output(info, d)
@@ -203,6 +203,18 @@ def test_ground_export_carries_the_toe_forces(tmp_path):
     loaded = grf > 0.5
     assert loaded.sum() > 100
     assert np.median(residual[loaded]) < 0.05, np.median(residual[loaded])
+    # the exported loads read back as a force-plate record (OpenSim's column naming): with
+    # no offset they equal the run's ground force (measured: 5e-9 m g RMS; the record is
+    # resampled at 1e-4 s and read back at the run's own times)
+    from avianid.jobs.force_plate import compare_force_plate, ground_loads
+    from avianid.kinematics.force_plate_file import read_force_plate
+
+    plate = compare_force_plate(read_force_plate(d / info["files"]["external_loads_data"]),
+                                ground_loads(s), offset_s=0.0).info
+    assert plate["rms_error_fx_over_weight"] < 1e-6, plate
+    assert plate["rms_error_fy_over_weight"] < 1e-6, plate
+    assert plate["peak_fy_measured_over_weight"] == pytest.approx(
+        plate["peak_fy_predicted_over_weight"], rel=1e-6)
 
 
 def test_cli_export_opensim(tmp_path, capsys):

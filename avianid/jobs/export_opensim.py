@@ -150,7 +150,7 @@ def _ground_loads(loaded, robot, t, keep, source) -> tuple[MotTable, dict[str, s
         series = {"vx": cols[f"{c}_fx_n"], "vy": cols[f"{c}_fy_n"], "vz": None,
                   "px": cols[f"{c}_x_m"], "py": cols[f"{c}_y_m"], "pz": None}
         for k, col in series.items():
-            labels.append(f"{c}_{k}")
+            labels.append(f"{c}_force_{k}")  # OpenSim's naming (as ground_force_vx)
             values.append(np.zeros(t.size) if col is None else
                           np.interp(t, tk, np.asarray(col, dtype=float)[keep]))
         for k in ("x", "y", "z"):
@@ -205,8 +205,8 @@ def external_loads_xml(path: Path, datafile: str, bodies: dict[str, str]) -> Non
         _text(f, "applied_to_body", body)
         _text(f, "force_expressed_in_body", "ground")
         _text(f, "point_expressed_in_body", "ground")
-        _text(f, "force_identifier", f"{contact}_v")
-        _text(f, "point_identifier", f"{contact}_p")
+        _text(f, "force_identifier", f"{contact}_force_v")
+        _text(f, "point_identifier", f"{contact}_force_p")
         _text(f, "torque_identifier", f"{contact}_torque_")
         _text(f, "data_source_name", "toe_forces")
     ET.SubElement(loads, "groups")
