@@ -220,3 +220,23 @@ def test_a_sweep_takes_the_species_from_its_kinematics_file(bird_files, monkeypa
     with pytest.raises(InputError, match="Columba livia"):
         spec_from_dict({"job": "perch", "species": "diamond_dove",
                         "base": {"kinematics": str(perch)}, "grid": {"wings": [True]}})
+
+
+def test_exports_find_the_pigeon_by_name(bird_files, tmp_path, monkeypatch):
+    pytest.importorskip("mujoco")
+    sp, _, _ = bird_files
+    info = _json("export-mjcf", "--species", "Columba livia", "--species-dir", str(sp),
+                 "--out", str(tmp_path / "pigeon.xml"))
+    assert info["mass_kg"] == pytest.approx(PIGEON_MASS_KG, rel=1e-9)
+    monkeypatch.setenv(SPECIES_PATH_ENV, str(sp))  # by the environment variable, no option
+    info = _json("export-opensim", "--species", "rock pigeon", "--no-wings",
+                 "--out", str(tmp_path / "osim"))
+    assert info["files"]["model"].endswith(".osim")
+    import xml.etree.ElementTree as ET
+
+    doc = ET.parse(tmp_path / "osim" / info["files"]["model"])
+    total = sum(float(b.findtext("mass")) for b in doc.iter("Body"))
+    assert total == pytest.approx(PIGEON_MASS_KG, rel=1e-9)
+    monkeypatch.delenv(SPECIES_PATH_ENV)  # neither option nor variable: not found, said so
+    r = run_cli("export-mjcf", "--species", "Columba livia", "--out", str(tmp_path / "x.xml"))
+    assert r.returncode == 2 and "Columba livia" in r.stderr and "diamond_dove" in r.stderr

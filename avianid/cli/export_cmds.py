@@ -23,7 +23,7 @@ def _cmd_export_opensim(args) -> int:
     output(args, "--out", directory=True)
     info = export_opensim(args.out, result_dir=args.result_dir, species=args.species,
                           model=_model_options(args, _model_given(args)), step_s=args.step,
-                          force=args.force)
+                          force=args.force, species_dirs=tuple(args.species_dir))
     if args.json:
         print_json(info)
         return 0
@@ -43,7 +43,8 @@ def _cmd_export_opensim(args) -> int:
 def _cmd_export_mjcf(args) -> int:
     from ..jobs.export_mjcf import export_mjcf
 
-    info = export_mjcf(args.out, args.species, _model_options(args, True))
+    info = export_mjcf(args.out, args.species, _model_options(args, True),
+                       species_dirs=tuple(args.species_dir))
     if args.json:
         print_json(info)
         return 0
@@ -59,6 +60,8 @@ def _model_args(s) -> None:
     s.add_argument("--massive-legs", action="store_true",
                    help="leg segments carry mass (default: massless legs, as the paper)")
     s.add_argument("--foot", choices=FOOT_MODELS, default="rigid", help="foot model")
+    s.add_argument("--species-dir", action="append", default=[], metavar="DIR",
+                   help="a directory of species TOMLs to search too (repeatable)")
     s.add_argument("--json", action="store_true")
 
 
@@ -68,8 +71,9 @@ def add_parsers(sub) -> None:
                        "setup")
     s.add_argument("result_dir", nargs="?", default=None,
                    help="result directory of `avianid perch|ground --out` (or give --species)")
-    s.add_argument("--species", default=None,
-                   help="bundled species name or species TOML: the model only")
+    s.add_argument("--species", default=None, metavar="NAME|PATH",
+                   help="species name (among the bundled ones, --species-dir and "
+                   "AVIANID_SPECIES_PATH) or species TOML: the model only")
     s.add_argument("--out", required=True, help="output directory (replaced whole)")
     s.add_argument("--step", type=number(1e-6, 0.1, unit="s"), default=1e-3,
                    help="time step of the resampled coordinates [s] (default 1e-3)")
@@ -78,7 +82,9 @@ def add_parsers(sub) -> None:
     s.set_defaults(func=_cmd_export_opensim)
 
     s = sub.add_parser("export-mjcf", help="MuJoCo model (MJCF) of a species")
-    s.add_argument("--species", required=True, help="bundled species name or species TOML")
+    s.add_argument("--species", required=True, metavar="NAME|PATH",
+                   help="species name (among the bundled ones, --species-dir and "
+                   "AVIANID_SPECIES_PATH) or species TOML")
     s.add_argument("--out", required=True, help="MJCF file to write (FILE.xml)")
     _model_args(s)
     s.set_defaults(func=_cmd_export_mjcf)

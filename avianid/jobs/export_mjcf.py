@@ -15,15 +15,17 @@ from ..model.urdf import build_robot
 from .inputs import ModelOptions, job_bird
 
 
-def export_mjcf(out: str | Path, species, model: ModelOptions | None = None) -> dict:
-    """Write the MJCF model of ``species`` (bundled name or TOML path; ``model`` options as
-    for the jobs) to the file ``out`` (replaced in one step: written beside it, then
-    renamed); returns the info (file, masses, the negligible mass and its links)."""
+def export_mjcf(out: str | Path, species, model: ModelOptions | None = None, *,
+                species_dirs=()) -> dict:
+    """Write the MJCF model of ``species`` (a name among the bundled species, ``species_dirs``
+    and ``AVIANID_SPECIES_PATH``'s, or a TOML path; ``model`` options as for the jobs) to
+    the file ``out`` (replaced in one step: written beside it, then renamed); returns the
+    info (file, masses, the negligible mass and its links)."""
     out = Path(out)
     if out.suffix.lower() != ".xml":
         raise InputError("an MJCF file name ends in .xml", source=str(out), field="--out")
     check_output(out, "--out", directory=False)
-    bird = job_bird(species, model or ModelOptions())
+    bird = job_bird(species, model or ModelOptions(), species_dirs=tuple(species_dirs))
     robot = build_robot(bird.morphology, bird.variant)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.absolute().parent)
     try:

@@ -236,8 +236,10 @@ def inverse_dynamics_setup(path: Path, final_dir: Path, name: str, model_file: s
 
 def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
                    species=None, model: ModelOptions | None = None,
-                   step_s: float = DEFAULT_STEP_S, force: bool = False) -> dict:
-    """Write the OpenSim files of a species model (``species``, with ``model`` options) or of
+                   step_s: float = DEFAULT_STEP_S, force: bool = False, species_dirs=()) -> dict:
+    """Write the OpenSim files of a species model (``species``: a name among the bundled
+    species, ``species_dirs`` and ``AVIANID_SPECIES_PATH``'s, or a TOML path; with ``model``
+    options) or of
     a result directory (``result_dir``; its own model) into ``out``; returns the info
     (files, coordinates, the negligible mass and where the coordinates came from)."""
     if (result_dir is None) == (species is None):
@@ -258,7 +260,7 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
         bird = loaded.bird
         motion = result_motion(loaded, step_s)
     else:
-        bird = job_bird(species, model or ModelOptions())
+        bird = job_bird(species, model or ModelOptions(), species_dirs=tuple(species_dirs))
     robot = build_robot(bird.morphology, bird.variant)
     name = robot.name
     files = {"model": f"{name}.osim"}
