@@ -66,8 +66,8 @@ def _cmd_landmarks(args) -> int:
         print(f"likelihood below {args.min_likelihood}: {name} interpolated in {frames} frame(s)")
     if conv.projection:
         p = conv.projection
-        print(f"sagittal plane ({p.method}): forward {[round(v, 4) for v in p.forward]}, up "
-              f"{[round(v, 4) for v in p.up]} (lab axes); out-of-plane RMS "
+        print(f"sagittal plane ({p.method}): forward {[round(float(v), 4) for v in p.forward]}, up "
+              f"{[round(float(v), 4) for v in p.up]} (lab axes); out-of-plane RMS "
               f"{1e3 * p.out_of_plane_rms_m:.3g} mm")
     if conv.residual:
         r = conv.residual

@@ -186,7 +186,7 @@ def read_c3d_landmarks(path: str | Path, *, sagittal_axes: str = "fit",
     if unknown:
         raise InputError(f"marker(s) {', '.join(unknown)} are not landmarks (valid: "
                          f"{', '.join(LANDMARK_NAMES)}); ignore them (--ignore "
-                         f"{','.join(unknown)}) or map them (--map LANDMARK=MARKER)",
+                         f"{','.join(unknown)}) or map them (--map MODEL=MARKER, MODEL a landmark name)",
                          source=source, field=unknown[0])
     missing = [n for n in LANDMARK_NAMES if n not in chosen]
     if missing:

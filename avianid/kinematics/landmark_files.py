@@ -87,7 +87,7 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
 
     ``y_axis`` ("up"/"down") and ``facing`` ("right"/"left": the way the bird faces in the
     image) override the defaults; the result has x forward and y up.  ``names`` (file name ->
-    landmark name, ``--map LANDMARK=NAME`` on the command line) may also rename DeepLabCut
+    landmark name, ``--map MODEL=NAME`` on the command line) may also rename DeepLabCut
     body parts or plain columns.  Columns for other body parts are an error unless listed in
     ``ignore`` (``--ignore``).  Any NaN (an undigitised point) is an error naming the frame:
     trim or fill the data first.
@@ -149,8 +149,8 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         if canon is None:
             raise InputError(f"'{point}' is not a landmark; valid: {', '.join(LANDMARK_NAMES)} "
                              f"(or aliases, see read_landmarks). Ignore it (--ignore {point}; "
-                             f"ignore= in the API) or map it (--map LANDMARK={point}; names= "
-                             "in the API)", source=source, field=labels[cx])
+                             f"ignore= in the API) or map it (--map MODEL={point}, MODEL one of the "
+                             "landmark names above; names= in the API)", source=source, field=labels[cx])
         if canon in chosen:
             raise InputError(f"columns for '{chosen[canon][2]}' and '{point}' both give "
                              f"landmark '{canon}'", source=source, field=labels[cx])
@@ -162,7 +162,8 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         t = data[:, frame_col]
     else:
         if fps is None:
-            raise InputError("frames need a frame rate: pass fps= or add '# fps: ...'",
+            raise InputError("frames need a frame rate: pass --fps N (fps= in the API) or add "
+                             "'# fps: ...'",
                              source=source, field="fps")
         frames = data[:, frame_col] if frame_col is not None else np.arange(data.shape[0])
         t = frames / fps
