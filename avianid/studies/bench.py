@@ -28,7 +28,8 @@ from ..model.bird import load_bird
 from ..simulate import SimulationSettings
 
 
-def _best(fn, repeats: int):
+def best_of(fn, repeats: int):
+    """(the shortest wall time of ``repeats`` calls of ``fn`` [s], the last call's result)."""
     best, out = float("inf"), None
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -45,8 +46,8 @@ def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dic
         return run_ground(bird, motion, "firm", SimulationSettings(**kw)).simulation.summary
 
     ref = run(integrator="rk4", dt_s=2.5e-6)
-    rk4_wall, rk4 = _best(lambda: run(integrator="rk4", dt_s=1e-5), repeats)
-    fast_wall, fast = _best(lambda: run(integrator="adaptive"), repeats)
+    rk4_wall, rk4 = best_of(lambda: run(integrator="rk4", dt_s=1e-5), repeats)
+    fast_wall, fast = best_of(lambda: run(integrator="adaptive"), repeats)
 
     def errors(s):
         return (abs(s.take_off_speed_m_s / ref.take_off_speed_m_s - 1),
@@ -86,7 +87,7 @@ def bench_dynamic(repeats: int = 1, trial: str = DEFAULT_TRIALS["ground"]) -> di
     }
     out = {}
     for name, (b, kw) in cases.items():
-        wall, s = _best(lambda b=b, kw=kw: run_ground(b, motion, "firm", st, **kw).simulation.summary,
+        wall, s = best_of(lambda b=b, kw=kw: run_ground(b, motion, "firm", st, **kw).simulation.summary,
                         repeats)
         out[name] = {"wall_s": wall, "dynamics_evaluations": s.dynamics_evaluations,
                      "take_off_speed_change": s.take_off_speed_m_s / kin.take_off_speed_m_s - 1,
@@ -99,7 +100,7 @@ def bench_inverse(repeats: int = 5, trial: str = DEFAULT_TRIALS["perch"]) -> dic
     bird = load_bird("diamond_dove", "ground", wings=True)
     tr = load_trial(trial, wings=True, limits=bird.joint_limits())
     traj = tr.sample(n=5000)
-    wall, _ = _best(lambda: support_reactions(bird, traj), repeats)
+    wall, _ = best_of(lambda: support_reactions(bird, traj), repeats)
     return {"trial": trial, "samples": int(traj.t.size), "nv": int(bird.model.nv),
             "inverse_dynamics_wall_s": wall,
             "inverse_dynamics_samples_per_s": traj.t.size / wall}

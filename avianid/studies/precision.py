@@ -20,7 +20,6 @@ run re-checks it (``defaults_within_target``).
 
 from __future__ import annotations
 
-import time
 from dataclasses import asdict, dataclass
 
 from ..jobs.ground import run_ground
@@ -28,6 +27,7 @@ from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import load_bird
 from ..simulate import SimulationSettings
 from ..simulate.tolerances import tolerances
+from .bench import best_of
 
 RTOLS: tuple[float, ...] = (1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3)
 ATOLS: tuple[float, ...] = (1e-9, 1e-7, 1e-5)
@@ -55,15 +55,6 @@ class PrecisionPoint:
     evaluation_breakdown: dict | None = None
 
 
-def _timed(fn, repeats: int):
-    best, out = float("inf"), None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
-
-
 def work_precision(rtols=RTOLS, atols=ATOLS, rk4_steps_s=RK4_STEPS_S, *, repeats: int = 1,
                    trial: str = DEFAULT_TRIALS["ground"]) -> dict:
     """Run the diagram (module docstring); returns a JSON-ready dict with the reference,
@@ -78,7 +69,7 @@ def work_precision(rtols=RTOLS, atols=ATOLS, rk4_steps_s=RK4_STEPS_S, *, repeats
     ref = simulate(integrator="rk4", dt_s=REFERENCE_STEP_S).summary
 
     def point(kw, **fields) -> PrecisionPoint:
-        wall, sim = _timed(lambda: simulate(**kw), repeats)
+        wall, sim = best_of(lambda: simulate(**kw), repeats)
         s = sim.summary
         return PrecisionPoint(
             wall_s=wall, dynamics_evaluations=int(s.dynamics_evaluations),
