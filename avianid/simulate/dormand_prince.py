@@ -18,11 +18,13 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..errors import SimulationError
 from .events_root import first_switch, switch_parameters
 from .monitor import output_grid
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
-from .tables import _Table, lerp_geometry
+from .tables import _Table, fixed_contact_row, lerp_geometry
 from .tolerances import tolerances
 
 
@@ -72,29 +74,21 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
 
     # fixed contacts: the ten whole-body columns by Horner's rule on plain floats (for five
     # stage times numpy's call overhead costs more than the arithmetic)
-    coef10 = table.coefficients[:, :10, :].tolist() if geo_const is not None else None
-    inv_dt, last = 1.0 / table.dt, table.n - 1
-    t_table = table.t0
+    row = fixed_contact_row(table) if geo_const is not None else None
+    geo5 = (geo_const,) * 5
 
     def rows(times):
-        if coef10 is not None:
-            P = []
-            for t_ in times:
-                x_ = (t_ - t_table) * inv_dt
-                k_ = min(int(x_), last)
-                u_ = x_ - k_
-                P.append([a0 + u_ * (a1 + u_ * (a2 + u_ * (a3 + u_ * (a4 + u_ * a5))))
-                          for a0, a1, a2, a3, a4, a5 in coef10[k_]])
-            return P, [geo_const] * len(times)
+        if row is not None:
+            return [row(t_) for t_ in times], [geo_const] * len(times)
         V = table.lookup(times)
-        if geo_const is None:
-            rows_ = V[:, :n_p].tolist()
-            return (
-                [r[:10] for r in rows_],
-                [[r[10 + 4 * i : 14 + 4 * i] for i in range(nc)] for r in rows_],
-            )
-        return V[:, :10].tolist(), [geo_const] * len(times)
+        rows_ = V[:, :n_p].tolist()
+        return (
+            [r[:10] for r in rows_],
+            [[r[10 + 4 * i : 14 + 4 * i] for i in range(nc)] for r in rows_],
+        )
 
+    pending = []  # accepted steps whose output samples are still to be evaluated
+    pen_limit = mon.pen_limit
     bd = mon.breakdown
     for key in ("accepted", "rejected", "straddling", "event_location", "crossing", "initial"):
         bd.setdefault(key, 0)
@@ -134,7 +128,11 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
                 time=t,
             )
         t_end = t + h if t + h < t1 else t1
-        P, GEO = rows((t + c2 * h, t + c3 * h, t + c4 * h, t + c5 * h, t_end))
+        if row is not None:
+            P = (row(t + c2 * h), row(t + c3 * h), row(t + c4 * h), row(t + c5 * h), row(t_end))
+            GEO = geo5
+        else:
+            P, GEO = rows((t + c2 * h, t + c3 * h, t + c4 * h, t + c5 * h, t_end))
         # stages written out on the six state components: list comprehensions over
         # zip() cost more than the dynamics evaluations themselves
         x, y, th, vx, vy, w = s
@@ -205,12 +203,22 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
         aux7 = []
         K7 = f(*s_new, P[4], GEO[4], aux7)
         mon.evaluations += 6
-        err2 = 0.0
-        for si, sn, k_1, k_3, k_4, k_5, k_6, k_7 in zip(s, s_new, K1, K3, K4, K5, K6, K7, strict=True):
-            e = h * (e1 * k_1 + e3 * k_3 + e4 * k_4 + e5 * k_5 + e6 * k_6 + e7 * k_7)
-            sc = atol + rtol * max(abs(si), abs(sn))
-            err2 += (e / sc) ** 2
-        err = math.sqrt(err2 / 6.0)
+        p7, q7, r7, u7, v7, w7 = K7
+        xn, yn, thn, vxn, vyn, wn = s_new
+        # the error estimate, scaled per component, written out as the stages
+        d1 = (e1 * p1 + e3 * p3 + e4 * p4 + e5 * p5 + e6 * p6 + e7 * p7) / (
+            atol + rtol * max(abs(x), abs(xn)))
+        d2 = (e1 * q1 + e3 * q3 + e4 * q4 + e5 * q5 + e6 * q6 + e7 * q7) / (
+            atol + rtol * max(abs(y), abs(yn)))
+        d3 = (e1 * r1 + e3 * r3 + e4 * r4 + e5 * r5 + e6 * r6 + e7 * r7) / (
+            atol + rtol * max(abs(th), abs(thn)))
+        d4 = (e1 * u1 + e3 * u3 + e4 * u4 + e5 * u5 + e6 * u6 + e7 * u7) / (
+            atol + rtol * max(abs(vx), abs(vxn)))
+        d5 = (e1 * v1 + e3 * v3 + e4 * v4 + e5 * v5 + e6 * v6 + e7 * v7) / (
+            atol + rtol * max(abs(vy), abs(vyn)))
+        d6 = (e1 * w1 + e3 * w3 + e4 * w4 + e5 * w5 + e6 * w6 + e7 * w7) / (
+            atol + rtol * max(abs(w), abs(wn)))
+        err = abs(h) * math.sqrt((d1 * d1 + d2 * d2 + d3 * d3 + d4 * d4 + d5 * d5 + d6 * d6) / 6.0)
         if not math.isfinite(err):
             bd["rejected"] += 6
             if not all(math.isfinite(v) for v in s):
@@ -273,25 +281,59 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
         while j < n_out and out_grid_list[j] <= t_end:
             j += 1
         if j > i_out:
-            if Q is None:
-                Q = _dense_coefficients((K1, K2, K3, K4, K5, K6, K7))
+            # evaluated after the loop, all steps at once (see _fill_dense_outputs)
             times = out_grid_list[i_out:j]
-            so = _dense_states(s, Q, h, [(x - t) / h for x in times])
-            if times[-1] >= t_end:
-                so[-1] = s_new
+            pending.append((len(mon.out_t), times, t, h, s, (K1, K3, K4, K5, K6, K7),
+                            s_new if times[-1] >= t_end else None))
             mon.out_t.extend(times)
-            mon.out_s.extend(so)
+            mon.out_s.extend([None] * len(times))
             i_out = j
-        mon.check_contacts(t_end, aux7)
-        mon.track_peak(aux7)
+        fy = 0.0
+        for entry in aux7:
+            if entry[1] < -pen_limit:
+                mon.check_contacts(t_end, aux7)
+            fy += entry[4]
+        if fy > mon.peak_fy:
+            mon.peak_fy = fy
         run.check_energy(t_end, s_new, P[4])
         t, s, k1, g1, aux1 = t_end, s_new, K7, GEO[4], aux7
         fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
         h *= min(fac, 1.0) if rejected else fac
         rejected = False
+    _fill_dense_outputs(mon.out_s, pending)
     if not mon.out_t or mon.out_t[-1] < t1 - 1e-12:
         mon.out_t.append(t1)
         mon.out_s.append(s)
+
+
+def _fill_dense_outputs(out_s: list, pending: list) -> None:
+    """Evaluate the deferred output samples on their steps' dense output, all at once.
+
+    pending: per accepted step with samples, (index of its first sample in out_s, sample
+    times [s], step start t [s], step h [s], start state, stages (K1, K3, ..., K7), the
+    step's end state if its last sample lies at the step's end else None)."""
+    if not pending:
+        return
+    m = len(pending)
+    counts = np.array([len(p[1]) for p in pending])
+    step = np.repeat(np.arange(m), counts)
+    t = np.array([p[2] for p in pending])
+    h = np.array([p[3] for p in pending])
+    s = np.array([p[4] for p in pending], dtype=float)
+    K = np.array([p[5] for p in pending], dtype=float)  # (m, 6 stages, 6)
+    Q = np.einsum("msj,sr->mjr", K, _DENSE_MATRIX)  # (m, 6, 4): powers u .. u^4
+    times = np.array([x for p in pending for x in p[1]])
+    u = (times - t[step]) / h[step]
+    U = np.stack([u, u * u, u * u * u, (u * u) * (u * u)], -1)
+    S = s[step] + h[step, None] * np.einsum("njr,nr->nj", Q[step], U)
+    rows = S.tolist()
+    k = 0
+    for first, tms, _, _, _, _, s_end in pending:
+        n = len(tms)
+        out_s[first : first + n] = rows[k : k + n]
+        if s_end is not None:
+            out_s[first + n - 1] = s_end
+        k += n
 
 
 def _locate_dense(run, s, Q, h, mode, p, geo_a, geo_b, eps):
@@ -330,6 +372,10 @@ _DP_DENSE = (
 )
 
 
+# the rows of _DP_DENSE for K1, K3, ..., K7 (K2's is zero), as an array
+_DENSE_MATRIX = np.array([_DP_DENSE[i] for i in (0, 2, 3, 4, 5, 6)])
+
+
 def _dense_coefficients(K):
     """Q (6 rows of 4, nested lists) with Q[j][r] = sum_i K_i[j] P[i][r] (P: _DP_DENSE,
     whose second row is zero).  Plain floats: for one step numpy's call overhead costs
@@ -353,7 +399,3 @@ def _dense_state(s, Q, h, u: float):
         si + h * (q[0] * u + q[1] * u2 + q[2] * u2 * u + q[3] * u2 * u2) for si, q in zip(s, Q, strict=True)
     )
 
-
-def _dense_states(s, Q, h, u) -> list:
-    """States (tuples) at fractions u of the step."""
-    return [_dense_state(s, Q, h, x) for x in u]

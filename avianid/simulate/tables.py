@@ -157,3 +157,37 @@ def lerp_geometry(geo_a, geo_b, u: float) -> list:
     way from geo_a to geo_b."""
     return [[ga + u * (gb - ga) for ga, gb in zip(ca, cb, strict=True)]
             for ca, cb in zip(geo_a, geo_b, strict=True)]
+
+
+def fixed_contact_row(table: _Table):
+    """row(t) -> the ten whole-body quantities of ``_make_dynamics``'s p at t [s] (a
+    tuple), for contacts fixed on the root: Horner's rule on plain floats over each
+    column's own degree (CoM quintic, its rates quartic and cubic, inertia and momentum
+    cubic, their rates quadratic; the padding zeros skipped, so the values are those of
+    :meth:`_Table.lookup` up to its summation order).  For the few stage times of one step
+    numpy's call overhead costs more than the arithmetic."""
+    c = table.coefficients
+    keep = [(0, 6), (1, 6), (2, 5), (3, 5), (4, 4), (5, 4), (6, 4), (7, 3), (8, 4), (9, 3)]
+    flat = [tuple(r) for r in np.concatenate([c[:, j, :d] for j, d in keep], axis=1).tolist()]
+    t_table, inv_dt, last = table.t0, 1.0 / table.dt, table.n - 1
+
+    def row(t: float) -> tuple:
+        x = (t - t_table) * inv_dt
+        k = int(x)
+        if k > last:
+            k = last
+        u = x - k
+        (a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4, b5, c0, c1, c2, c3, c4, d0, d1, d2, d3, d4,
+         e0, e1, e2, e3, f0, f1, f2, f3, g0, g1, g2, g3, i0, i1, i2, j0, j1, j2, j3, l0, l1, l2) = flat[k]
+        return (a0 + u * (a1 + u * (a2 + u * (a3 + u * (a4 + u * a5)))),
+                b0 + u * (b1 + u * (b2 + u * (b3 + u * (b4 + u * b5)))),
+                c0 + u * (c1 + u * (c2 + u * (c3 + u * c4))),
+                d0 + u * (d1 + u * (d2 + u * (d3 + u * d4))),
+                e0 + u * (e1 + u * (e2 + u * e3)),
+                f0 + u * (f1 + u * (f2 + u * f3)),
+                g0 + u * (g1 + u * (g2 + u * g3)),
+                i0 + u * (i1 + u * i2),
+                j0 + u * (j1 + u * (j2 + u * j3)),
+                l0 + u * (l1 + u * l2))
+
+    return row
