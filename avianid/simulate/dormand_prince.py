@@ -25,7 +25,7 @@ from .events_root import first_switch, switch_parameters
 from .monitor import output_grid
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _Table, fixed_contact_row, lerp_geometry
-from .tolerances import tolerances
+from .tolerances import table_step, tolerances
 
 
 def dp5(run, t0: float, t1: float, s0: tuple) -> None:
@@ -39,7 +39,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     f = run.dynamics
     mon = run.mon
     geo_const = run.engine.geo_const
-    table = _Table(run.engine, t0, t1, st.table_step_s)
+    table = _Table(run.engine, t0, t1, table_step(st, "dp5"))
     run.table = table
     c2, c3, c4, c5 = 0.2, 0.3, 0.8, 8.0 / 9.0
     a21 = 0.2

@@ -16,7 +16,7 @@ from ..errors import SimulationError
 from .monitor import output_grid
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _ReferenceTable
-from .tolerances import tolerances
+from .tolerances import table_step, tolerances
 
 
 def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
@@ -32,7 +32,7 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
     st = run.settings
     mon = run.mon
     rtol, atol = tolerances(st, "radau")
-    table = _ReferenceTable(run.engine, t0, t1, st.table_step_s)
+    table = _ReferenceTable(run.engine, t0, t1, table_step(st, "radau"))
     cache: dict[float, tuple] = {}
 
     def ref_at(t: float):

@@ -64,7 +64,8 @@ class SimulationSettings:
                   acceleration angle are undefined (NaN).
     max_steps:    adaptive: give up after this many step attempts.
     table_step_s: adaptive: node spacing [s] of the Hermite table of the prescribed
-                  whole-body quantities (interpolation error ~ step^4, negligible at 2e-4).
+                  quantities (interpolation error ~ step^4); None = the method's own
+                  (:data:`avianid.simulate.tolerances.DEFAULT_TABLE_STEPS`).
     """
 
     integrator: str = "rk4"
@@ -81,12 +82,12 @@ class SimulationSettings:
     max_kinetic_energy_over_mgl: float = 1e3
     min_force_over_weight: float = 1e-3
     max_steps: int = 2_000_000
-    table_step_s: float = 2e-4
+    table_step_s: float | None = None
 
     def __post_init__(self) -> None:
         if self.integrator not in INTEGRATOR_CHOICES:
             raise UnknownNameError("integrator", str(self.integrator), INTEGRATOR_CHOICES)
-        for name in ("rtol", "atol"):
+        for name in ("rtol", "atol", "table_step_s"):
             if getattr(self, name) is not None:
                 _positive(name, getattr(self, name))
         for name in (
@@ -94,7 +95,6 @@ class SimulationSettings:
             "max_step_s",
             "event_tolerance_s",
             "output_step_s",
-            "table_step_s",
             "max_penetration_over_toe_length",
             "max_kinetic_energy_over_mgl",
             "min_force_over_weight",

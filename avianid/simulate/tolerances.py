@@ -1,4 +1,5 @@
-"""Default error tolerances of the adaptive integrators (where the settings leave them None)."""
+"""Default error tolerances and table steps of the adaptive integrators (where the settings
+leave them None)."""
 
 from __future__ import annotations
 
@@ -14,3 +15,19 @@ def tolerances(settings, method: str) -> tuple[float, float]:
     rtol, atol = DEFAULT_TOLERANCES[method]
     return (rtol if settings.rtol is None else settings.rtol,
             atol if settings.atol is None else settings.atol)
+
+
+# node spacing [s] of each adaptive method's table of the prescribed motion where the
+# settings leave table_step_s None: Dormand-Prince's Hermite table of the centroidal
+# quantities at 5e-4 s is within 4e-8 (relative to each column's range) of direct
+# Pinocchio evaluation on the bundled guinea-fowl ground trial (the CoM acceleration; the
+# CoM and its rate within 2e-10), moves its take-off speed by 4e-10 (relative) and angle
+# by 2e-7 deg, and costs 2.5 x
+# fewer Pinocchio passes than 2e-4 s; Radau's reference-motion table keeps 2e-4 s
+DEFAULT_TABLE_STEPS: dict[str, float] = {"dp5": 5e-4, "radau": 2e-4}
+
+
+def table_step(settings, method: str) -> float:
+    """Table node spacing [s] of an adaptive method under ``settings``."""
+    step = settings.table_step_s
+    return DEFAULT_TABLE_STEPS[method] if step is None else step
