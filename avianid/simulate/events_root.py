@@ -84,10 +84,6 @@ def switch_values(state, geo, law: tuple[float, float]) -> list[float]:
     return out
 
 
-def _lerp(geo_a, geo_b, u: float):
-    return [[a + u * (b - a) for a, b in zip(ra, rb, strict=True)] for ra, rb in zip(geo_a, geo_b, strict=True)]
-
-
 def first_switch(s, Q, h: float, geo_a, geo_b, law: tuple[float, float],
                  width_s: float) -> tuple[float, float] | None:
     """Bracket (tau_l, tau_r) [s after the step's start] of the first contact switch in a
@@ -100,23 +96,47 @@ def first_switch(s, Q, h: float, geo_a, geo_b, law: tuple[float, float],
     same object when the contacts are fixed on the root); law: (k, c).
     """
     moving = geo_a is not geo_b
+    k, c = law
+    # the switch functions need y, theta, ydot and thetadot only; written out on floats
+    # (the same arithmetic as switch_values on _dense_state's state)
+    _, y0, th0, _, vy0, w0 = s
+    (ya, yb, yc, yd), (ta, tb, tc, td), (va, vb, vc, vd), (wa, wb, wc, wd) = Q[1], Q[2], Q[4], Q[5]
+    cos, sin = math.cos, math.sin
 
-    def state_at(u: float):
+    def value(u: float, i: int, load: bool) -> float:
+        """Switch function i (contact), penetration or (load) the unclamped force, at u."""
         u2 = u * u
-        return tuple(si + h * (q[0] * u + q[1] * u2 + q[2] * u2 * u + q[3] * u2 * u2)
-                     for si, q in zip(s, Q, strict=True))
+        u3 = u2 * u
+        u4 = u2 * u2
+        y = y0 + h * (ya * u + yb * u2 + yc * u3 + yd * u4)
+        th = th0 + h * (ta * u + tb * u2 + tc * u3 + td * u4)
+        if moving:
+            lx, ly, ulx, uly = (ga + u * (gb - ga) for ga, gb in zip(geo_a[i], geo_b[i], strict=True))
+        else:
+            lx, ly, ulx, uly = geo_a[i]
+        C, S = cos(th), sin(th)
+        rx = C * lx - S * ly
+        ry = S * lx + C * ly
+        pen = -(y + ry)
+        if not load:
+            return pen
+        vy = vy0 + h * (va * u + vb * u2 + vc * u3 + vd * u4)
+        w = w0 + h * (wa * u + wb * u2 + wc * u3 + wd * u4)
+        vty = vy + w * rx + S * ulx + C * uly
+        raw = k * pen + c * -vty
+        return min(raw, k * pen)
 
-    def values(u: float):
-        return switch_values(state_at(u), _lerp(geo_a, geo_b, u) if moving else geo_a, law)
-
-    v0, v1 = values(0.0), values(1.0)
+    n = len(geo_a)
+    v0 = [value(0.0, j >> 1, bool(j & 1)) for j in range(2 * n)]
+    v1 = [value(1.0, j >> 1, bool(j & 1)) for j in range(2 * n)]
     best = None
     for j, (a, b) in enumerate(zip(v0, v1, strict=True)):
         if (a > 0.0) == (b > 0.0):
             continue
         if best is not None and best[0] <= 0.0:
             break
-        lo, hi = illinois(lambda u, j=j: values(u)[j], 0.0, 1.0, a, b, width_s / h)
+        i, load = j >> 1, bool(j & 1)
+        lo, hi = illinois(lambda u, i=i, load=load: value(u, i, load), 0.0, 1.0, a, b, width_s / h)
         if best is None or hi < best[1]:
             best = (lo, hi)
     if best is None:
