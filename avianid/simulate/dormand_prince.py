@@ -283,7 +283,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
         if j > i_out:
             # evaluated after the loop, all steps at once (see _fill_dense_outputs)
             times = out_grid_list[i_out:j]
-            pending.append((len(mon.out_t), times, t, h, s, (K1, K3, K4, K5, K6, K7),
+            pending.append((len(mon.out_t), times, t, h, s + K1 + K3 + K4 + K5 + K6 + K7,
                             s_new if times[-1] >= t_end else None))
             mon.out_t.extend(times)
             mon.out_s.extend([None] * len(times))
@@ -310,8 +310,9 @@ def _fill_dense_outputs(out_s: list, pending: list) -> None:
     """Evaluate the deferred output samples on their steps' dense output, all at once.
 
     pending: per accepted step with samples, (index of its first sample in out_s, sample
-    times [s], step start t [s], step h [s], start state, stages (K1, K3, ..., K7), the
-    step's end state if its last sample lies at the step's end else None)."""
+    times [s], step start t [s], step h [s], start state and stages K1, K3, ..., K7 as
+    one tuple of 42 floats, the step's end state if its last sample lies at the step's
+    end else None)."""
     if not pending:
         return
     m = len(pending)
@@ -319,8 +320,9 @@ def _fill_dense_outputs(out_s: list, pending: list) -> None:
     step = np.repeat(np.arange(m), counts)
     t = np.array([p[2] for p in pending])
     h = np.array([p[3] for p in pending])
-    s = np.array([p[4] for p in pending], dtype=float)
-    K = np.array([p[5] for p in pending], dtype=float)  # (m, 6 stages, 6)
+    SK = np.array([p[4] for p in pending], dtype=float)
+    s = SK[:, :6]
+    K = SK[:, 6:].reshape(m, 6, 6)  # (m, stage, component)
     Q = np.einsum("msj,sr->mjr", K, _DENSE_MATRIX)  # (m, 6, 4): powers u .. u^4
     times = np.array([x for p in pending for x in p[1]])
     u = (times - t[step]) / h[step]
@@ -328,7 +330,7 @@ def _fill_dense_outputs(out_s: list, pending: list) -> None:
     S = s[step] + h[step, None] * np.einsum("njr,nr->nj", Q[step], U)
     rows = S.tolist()
     k = 0
-    for first, tms, _, _, _, _, s_end in pending:
+    for first, tms, _, _, _, s_end in pending:
         n = len(tms)
         out_s[first : first + n] = rows[k : k + n]
         if s_end is not None:
