@@ -93,6 +93,47 @@ def _make_dynamics(mass: float, forces):
     return dynamics
 
 
+def _make_dynamics_two_fixed(mass: float, forces, geo):
+    """:func:`_make_dynamics` for two contact points fixed on the root (``geo``: their
+    rows (lx, ly, 0, 0)), the contact loop written out (the adaptive integrator's fast
+    path; the same arithmetic without the zero joint-velocity terms).  The ``geo``
+    argument of the returned function is ignored."""
+    inv_m = 1.0 / mass
+    (ax_, ay_, ua, va), (bx_, by_, ub, vb) = geo
+    if ua or va or ub or vb:
+        raise ValueError("contacts fixed on the root have zero velocity in the root frame")
+
+    def dynamics(x, y, th, vx, vy, w, p, geo=None, aux=None):
+        cx, cy, cdx, cdy, cddx, cddy, inertia, inertia_dot, h, h_dot = p
+        C = math.cos(th)
+        S = math.sin(th)
+        rx1 = C * ax_ - S * ay_
+        ry1 = S * ax_ + C * ay_
+        vtx1 = vx - w * ry1
+        ft1, fn1 = forces(-(y + ry1), -(vy + w * rx1), vtx1)
+        rx2 = C * bx_ - S * by_
+        ry2 = S * bx_ + C * by_
+        vtx2 = vx - w * ry2
+        ft2, fn2 = forces(-(y + ry2), -(vy + w * rx2), vtx2)
+        if aux is not None:
+            aux.append((x + rx1, y + ry1, vtx1, ft1, fn1))
+            aux.append((x + rx2, y + ry2, vtx2, ft2, fn2))
+        Fx = ft1 + ft2
+        Fy = fn1 + fn2
+        Mr = rx1 * fn1 - ry1 * ft1 + rx2 * fn2 - ry2 * ft2  # the generic loop's order
+        cwx = C * cx - S * cy
+        cwy = S * cx + C * cy
+        cdwx = C * cdx - S * cdy
+        cdwy = S * cdx + C * cdy
+        al = (Mr - (cwx * Fy - cwy * Fx) - inertia_dot * w - h_dot) / inertia
+        w2 = w * w
+        ax = Fx * inv_m + al * cwy + w2 * cwx + 2.0 * w * cdwy - (C * cddx - S * cddy)
+        ay = Fy * inv_m - G - al * cwx + w2 * cwy - 2.0 * w * cdwx - (S * cddx + C * cddy)
+        return vx, vy, w, ax, ay, al
+
+    return dynamics
+
+
 def root_acceleration_partitioned(
     model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, a_joints: np.ndarray, root_force: np.ndarray
 ) -> np.ndarray:

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..conventions import ROOT_COORDINATES, G
 from ..dynamics.contact import ContactLaw
-from .centroidal import _Engine, _make_dynamics, _Prescribed
+from .centroidal import _Engine, _make_dynamics, _make_dynamics_two_fixed, _Prescribed
 from .monitor import start_run
 from .result import assemble_result, ground_wrench
 from .switching import watch_fixed_step
@@ -31,6 +31,10 @@ class _CentroidalRun:
         start_run(self, engine, law, settings, toe_length)
         self.nc = len(engine.contact_ids)
         self.dynamics = _make_dynamics(engine.mass, law.forces)
+        # the adaptive integrator's: two contacts fixed on the root, the loop written out
+        geo = engine.geo_const
+        self.dynamics_fixed = (_make_dynamics_two_fixed(engine.mass, law.forces, geo)
+                               if geo is not None and len(geo) == 2 else None)
         self.table = None  # the Hermite table, when an adaptive integrator built one
         self.fast_paths = {"rk4": rk4_unrolled}
         self._rk4_nodes = None

@@ -36,7 +36,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     s0: (x, y, theta, xdot, ydot, thetadot) [m, m, rad, m/s, m/s, rad/s]
     """
     st = run.settings
-    f = run.dynamics
+    f = getattr(run, "dynamics_fixed", None) or run.dynamics
     mon = run.mon
     geo_const = run.engine.geo_const
     table = _Table(run.engine, t0, t1, table_step(st, "dp5"))
