@@ -112,6 +112,21 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     h = min(st.max_step_s, 1e-4, t1 - t0)
     rejected = False  # the last attempt was rejected: the next step may not grow
     h_resume = None  # the step size to resume with after crossing a contact switch
+    switch_at = None  # the located switch [s] that a redone step is to end just before
+
+    def crossed(t_a, s_a, t_x, s_x, aux_x, t_event):
+        """Bookkeeping of a crossing from (t_a, s_a) to (t_x, s_x): outputs in between on
+        the linear interpolant, the transitions at t_event, the contact checks."""
+        nonlocal i_out, loaded
+        i_out = mon.emit_outputs_linear(t_a, s_a, t_x, s_x, out_grid, i_out)
+        new_loaded = loaded_mask(aux_x)
+        if new_loaded != loaded:
+            record_transition(run, t_event, s_x, aux_x)
+            loaded = new_loaded
+        record_surface(run, t_event, s_x, aux_x)
+        mon.check_contacts(t_x, aux_x)
+        mon.track_peak(aux_x)
+
     attempts = 0
     while t < t1:
         attempts += 1
@@ -243,6 +258,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             tau_l, tau_r = bracket
             if tau_r > eps:
                 h = tau_l  # redo the step to end just before the switch
+                switch_at = t + tau_r
                 continue
             # the switch lies within eps of t: step across it along the dense output
             # (over <= eps the straddling step's interpolant is as good as any step)
@@ -257,14 +273,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
                     raise SimulationError("could not cross a contact switch; use 'rk4'", time=t)
                 dt_cross = min(h, 2.0 * dt_cross)
             t_x = t + dt_cross
-            i_out = mon.emit_outputs_linear(t, s, t_x, s_x, out_grid, i_out)
-            new_loaded = loaded_mask(auxx)
-            if new_loaded != loaded:
-                record_transition(run, t + tau_r, s_x, auxx)
-                loaded = new_loaded
-            record_surface(run, t + tau_r, s_x, auxx)
-            mon.check_contacts(t_x, auxx)
-            mon.track_peak(auxx)
+            crossed(t, s, t_x, s_x, auxx, t + tau_r)
             t, s, k1, g1, aux1, mode = t_x, s_x, kx, gx, auxx, contact_mode(auxx)
             # the law is smooth again beyond the switch: resume with the step size that
             # met the switch rather than regrow from the tiny steps that located it
@@ -296,7 +305,25 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
         if fy > mon.peak_fy:
             mon.peak_fy = fy
         run.check_energy(t_end, s_new, P[4])
+        t_a, s_a = t, s
         t, s, k1, g1, aux1 = t_end, s_new, K7, GEO[4], aux7
+        if switch_at is not None:
+            ahead = switch_at - t_end
+            switch_at = None
+            if 0.0 <= ahead <= eps:
+                # the redo ending just before a located switch: cross it on this step's
+                # dense output extended by <= eps (no confirming step across it)
+                Q = _dense_coefficients((K1, K2, K3, K4, K5, K6, K7))
+                t_x = t_end + ahead
+                s_x = _dense_state(s_a, Q, h, (t_x - t_a) / h)
+                kx, gx, auxx = evaluate_at(t_x, s_x)
+                bd["crossing"] += 1
+                if contact_mode(auxx) != mode:
+                    crossed(t_end, s_new, t_x, s_x, auxx, t_x)
+                    t, s, k1, g1, aux1, mode = t_x, s_x, kx, gx, auxx, contact_mode(auxx)
+                    h, h_resume = h_resume, None
+                    rejected = False
+                    continue
         fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
         h *= min(fac, 1.0) if rejected else fac
         rejected = False
