@@ -68,6 +68,10 @@ def test_horner_row_equals_the_table_lookup(trial):
     rows = np.array([row(x) for x in t])
     scale = np.max(np.abs(p), axis=0) + 1e-300
     assert np.max(np.abs(rows - p) / scale) < 1e-12
+    p1, geo1, body1 = table.all_at(t)  # one lookup for the result's series
+    assert geo1 is None
+    np.testing.assert_array_equal(p1, p)
+    np.testing.assert_array_equal(body1, table.body_pitch(t))
 
 
 def test_outputs_after_the_loop_equal_the_per_step_dense_output():

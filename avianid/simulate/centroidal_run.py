@@ -87,11 +87,11 @@ class _CentroidalRun:
         if self.table is None:
             pre = eng.prescribed(t_out, body=True)
         else:
-            p, geo = self.table(t_out)
+            p, geo, body = self.table.all_at(t_out)
             if geo is None:
                 geo = np.broadcast_to(np.array(eng.geo_const), (len(t_out), self.nc, 4))
             qj, vj, _ = eng.joint_motion(t_out)
-            pre = _Prescribed(p=p, geo=geo, qj=qj, vj=vj, body=self.table.body_pitch(t_out))
+            pre = _Prescribed(p=p, geo=geo, qj=qj, vj=vj, body=body)
         series = self.series(t_out, S, pre)
         # contact flags at t_start, from the initial state
         pre0 = eng.prescribed(np.array([t0]))

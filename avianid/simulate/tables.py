@@ -114,6 +114,13 @@ class _Table:
             return V[:, :10], None
         return V[:, :10], V[:, 10 : 10 + 4 * self.nc].reshape(-1, self.nc, 4)
 
+    def all_at(self, times: np.ndarray):
+        """p (m, 10), geo (m, nc, 4) or None and body pitch and rate (m, 2) or None, from
+        one lookup (as ``__call__`` and :meth:`body_pitch`)."""
+        V = self.lookup(times)
+        geo = V[:, 10 : 10 + 4 * self.nc].reshape(-1, self.nc, 4) if self.moving else None
+        return V[:, :10], geo, (V[:, -2:] if self.has_body else None)
+
     def body_pitch(self, times: np.ndarray) -> np.ndarray | None:
         """Body-frame pitch and pitch rate relative to the root, (m, 2), or None."""
         if not self.has_body:
