@@ -10,8 +10,14 @@ while penetrating); an Illinois root finder brackets the first one.  Contact law
 ``stiffness_n_per_m`` / ``damping_n_s_per_m`` fall back to bisection on the mode.
 The counts of evaluations by purpose are kept in ``run.mon.breakdown`` (and returned as
 ``SimulationResult.evaluation_breakdown``).
-The stages are hand-unrolled on the six root-state floats (the centroidal fast path);
-the prescribed whole-body quantities come from a Hermite table (:mod:`avianid.simulate.tables`).
+A step straddling a switch is redone to end just before it; the redone step's dense
+output, extended by at most ``event_tolerance_s``, then carries the state across (a
+straddling step within ``event_tolerance_s`` of the switch does so when that fails).
+The stages are hand-unrolled on the six root-state floats (the centroidal fast path;
+two contacts fixed on the root use the written-out dynamics
+:func:`avianid.simulate.centroidal._make_dynamics_two_fixed`); the prescribed whole-body
+quantities come from a Hermite table (:mod:`avianid.simulate.tables`, one Horner row per
+stage time); the output samples are evaluated after the loop, all steps at once.
 """
 
 from __future__ import annotations
