@@ -115,7 +115,8 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     mon.track_peak(aux1)
     mode = contact_mode(aux1)
     loaded = loaded_mask(aux1)
-    h = min(st.max_step_s, 1e-4, t1 - t0)
+    max_step, max_steps = st.max_step_s, st.max_steps
+    h = min(max_step, 1e-4, t1 - t0)
     rejected = False  # the last attempt was rejected: the next step may not grow
     h_resume = None  # the step size to resume with after crossing a contact switch
     switch_at = None  # the located switch [s] that a redone step is to end just before
@@ -136,11 +137,11 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     attempts = 0
     while t < t1:
         attempts += 1
-        if attempts > st.max_steps:
+        if attempts > max_steps:
             raise SimulationError(
                 f"more than {st.max_steps} step attempts; loosen rtol/atol or raise max_steps", time=t
             )
-        h = min(h, st.max_step_s, t1 - t)
+        h = min(h, max_step, t1 - t)
         if h < 1e-14 * max(1.0, abs(t)):
             raise SimulationError(
                 "step size underflow: the dynamics are too stiff or "
