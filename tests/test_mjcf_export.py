@@ -60,7 +60,7 @@ def test_mj_inverse_root_forces_equal_the_support_reactions(species, options, t)
     """One posture of the species' bundled trial, with its velocities and accelerations."""
     bird, m = _compiled(species, options)
     job = "perch" if species == "diamond_dove" else "ground"
-    motion = job_trial(job, None, bird, wings=options.wings, cutoff_hz=None).motion
+    motion = job_trial(job, None, bird, wings=bird.variant.wings, cutoff_hz=None).motion
     sample = motion.sample(np.array([t]))
     r = support_reactions(bird, sample)
     cols = bird.columns_of(sample.joint_names)

@@ -41,6 +41,7 @@ class Mutant:
     old: str
     new: str
     tests: tuple[str, ...]  # independent tests expected to catch it (node ids or files)
+    occurrences: int = 1  # how many places the snippet stands in (all are mutated)
 
 
 MUTANTS = (
@@ -87,7 +88,8 @@ MUTANTS = (
     Mutant("gravity sign in the centroidal engine", "avianid/simulate/centroidal.py",
            "ay = Fy * inv_m - G - al * cwx",
            "ay = Fy * inv_m + G - al * cwx",
-           (f"{CONSTANTS}::test_gravity_is_9_81_in_the_ground_engine_in_free_flight",)),
+           (f"{CONSTANTS}::test_gravity_is_9_81_in_the_ground_engine_in_free_flight",),
+           occurrences=2),  # the generic kernel and the two-fixed-contact fast path
     Mutant("friction moment sign in the centroidal engine", "avianid/simulate/centroidal.py",
            "Mr = Mr + rx * fn - ry * ft",
            "Mr = Mr + rx * fn + ry * ft",
@@ -151,8 +153,9 @@ def test_mutant_is_caught_by_an_independent_test(mutant, clean_copy, tmp_path, r
     target = repo / mutant.path
     text = target.read_text(encoding="utf-8")
     count = text.count(mutant.old)
-    assert count == 1, (f"mutant '{mutant.name}': its snippet occurs {count} times in {mutant.path} "
-                        "(the code moved or changed); update the mutant")
+    assert count == mutant.occurrences, (
+        f"mutant '{mutant.name}': its snippet occurs {count} times in {mutant.path}, not "
+        f"{mutant.occurrences} (the code moved or changed); update the mutant")
     target.write_text(text.replace(mutant.old, mutant.new), encoding="utf-8")
     code, failed, tail = _run_tests(repo, mutant.tests, tmp_path / "junit.xml")
     record_property("caught_by", failed)

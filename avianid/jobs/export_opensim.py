@@ -105,7 +105,9 @@ def _perch_reevaluated(loaded, bird: BirdModel, t_stored, q_stored, t):
     try:
         trial = job_trial("perch", info.get("kinematics"), bird,
                           wings=bool(info["model_options"].get("wings", True)),
-                          cutoff_hz=info.get("cutoff_hz"))
+                          cutoff_hz=info.get("cutoff_hz"),
+                          interpolation=(info.get("interpolation")
+                                         if info.get("interpolation") in ("cubic", "quintic") else None))
         motion = trial.motion
         qs, _, _ = motion.evaluate(t_stored)
         qt, vt, at = motion.evaluate(t)
