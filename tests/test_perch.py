@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from avianid.dynamics import support_reactions
-from avianid.jobs.perch import _first_crossing, run_perch
+from avianid.jobs.perch import run_perch
+from avianid.jobs.sign_changes import sign_changes
 from avianid.model import load_bird
 
 from .test_inverse import CROUCH, SineTrajectory
@@ -12,9 +13,9 @@ from .test_inverse import CROUCH, SineTrajectory
 
 def test_first_crossing_interpolates():
     x = np.linspace(0, 1, 11)
-    assert _first_crossing(x, x - 0.33, rising=True) == pytest.approx(0.33)
-    assert _first_crossing(x, 0.71 - x, rising=False) == pytest.approx(0.71)
-    assert np.isnan(_first_crossing(x, x + 1, rising=True))
+    assert sign_changes(x, x - 0.33, 0.0).first(+1) == pytest.approx(0.33)
+    assert sign_changes(x, 0.71 - x, 0.0).first(-1) == pytest.approx(0.71)
+    assert np.isnan(sign_changes(x, x + 1, 0.0).first(+1))
 
 
 def test_static_bird_window_extension_is_vertical_minus_line_to_com():

@@ -51,16 +51,6 @@ class PerchResult:
     summary: dict
 
 
-def _first_crossing(x: np.ndarray, y: np.ndarray, *, rising: bool, start: int = 0) -> float:
-    """x where y first crosses 0 upward (rising) or downward, linearly interpolated; NaN if none."""
-    s = np.sign(y[start:])
-    idx = np.nonzero((s[:-1] < 0) & (s[1:] >= 0) if rising else (s[:-1] > 0) & (s[1:] <= 0))[0]
-    if idx.size == 0:
-        return float("nan")
-    i = start + int(idx[0])
-    return float(x[i] - y[i] * (x[i + 1] - x[i]) / (y[i + 1] - y[i]))
-
-
 def perch_windows(reactions: Reactions) -> stability.StabilityWindows:
     """Stability windows of a gripping perch trial (CoP drawn at the contact)."""
     R = reactions.force_world
