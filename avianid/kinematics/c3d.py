@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ._tables import _alias_map, _norm
-from .landmark_files import LANDMARK_ALIASES
+from ._tables import _norm
+from .landmark_files import checked_name_map, landmark_of
 from .landmarks import LANDMARK_NAMES, Landmarks
 
 __all__ = ["SagittalProjection", "read_c3d_landmarks"]
@@ -156,26 +156,14 @@ def read_c3d_landmarks(path: str | Path, *, sagittal_axes: str = "fit",
                          field="POINT:RATE", value=rate)
     mode, first_axis, second_axis = _parse_axes(sagittal_axes, source)
 
-    alias = _alias_map(LANDMARK_ALIASES)
-    rename = {_norm(k): v for k, v in (names or {}).items()}
-    for label, target in (names or {}).items():
-        if _norm(target) not in alias:
-            raise InputError(f"--map {target}={label}: '{target}' is not a landmark; valid: "
-                             f"{', '.join(LANDMARK_NAMES)}", source=source, field=label)
-    present = {_norm(lab) for lab in labels}
-    for label, target in (names or {}).items():
-        if _norm(label) not in present:
-            raise InputError(f"--map {target}={label}: the file has no marker '{label}'; it has "
-                             f"{', '.join(labels)}", source=source, field=label)
+    rename = checked_name_map(names, labels, "marker", source)
     ignored = {_norm(n) for n in ignore}
     chosen: dict[str, int] = {}
     unknown = []
     for i, label in enumerate(labels):
-        key = _norm(label)
-        target = rename.get(key, label)
-        if key in ignored or _norm(target) in ignored:
+        canon = landmark_of(label, rename, ignored)
+        if canon == "":
             continue
-        canon = alias.get(_norm(target))
         if canon is None:
             unknown.append(label)
         elif canon in chosen:

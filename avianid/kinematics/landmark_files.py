@@ -32,6 +32,8 @@ from .landmarks import LANDMARK_NAMES, Landmarks
 __all__ = [
     "LANDMARK_ALIASES",
     "MAX_GAP_FRAMES",
+    "checked_name_map",
+    "landmark_of",
     "read_landmarks",
 ]
 
@@ -46,10 +48,39 @@ LANDMARK_ALIASES: dict[str, tuple[str, ...]] = {
     "back_rear": ("back_rear", "rear_back", "back1", "rump"),
     "back_front": ("back_front", "front_back", "back2", "withers"),
 }
+_ALIAS = _alias_map(LANDMARK_ALIASES)  # any accepted name -> the landmark
 
 
 MAX_GAP_FRAMES = 5
 """Longest run of low-likelihood frames [frames] refilled by interpolation by default."""
+
+
+def checked_name_map(names: Mapping[str, str] | None, labels: Sequence[str], what: str,
+                     source: str) -> dict[str, str]:
+    """The ``--map`` pairs (the file's label -> a model landmark), checked: every target is a
+    landmark, every label is in the file's ``labels`` (``what``: "body part" or "marker",
+    for the message); returns {normalised label: target}."""
+    present = {_norm(lab) for lab in labels}
+    for label, target in (names or {}).items():
+        if _norm(target) not in _ALIAS:
+            raise InputError(f"--map {target}={label}: '{target}' is not a landmark; valid: "
+                             f"{', '.join(LANDMARK_NAMES)}", source=source, field=label)
+    for label, target in (names or {}).items():
+        if _norm(label) not in present:
+            raise InputError(f"--map {target}={label}: the file has no {what} '{label}'; it "
+                             f"has {', '.join(labels)}", source=source, field=label)
+    return {_norm(k): v for k, v in (names or {}).items()}
+
+
+def landmark_of(label: str, rename: Mapping[str, str], ignored: set[str]) -> str | None:
+    """The model landmark the file's ``label`` gives (``rename``: from
+    :func:`checked_name_map`; aliases allowed): "" when ``ignored`` (normalised names) holds
+    the label or its target, None when it is no landmark."""
+    key = _norm(label)
+    target = rename.get(key, label)
+    if key in ignored or _norm(target) in ignored:
+        return ""
+    return _ALIAS.get(_norm(target))
 
 
 def read_landmarks(path: str | Path, *, fps: float | None = None,
@@ -113,12 +144,6 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
     if fps is not None and not (math.isfinite(fps) and fps > 0):
         raise InputError("must be a positive frame rate [Hz]", source=source, field="fps",
                          value=fps)
-    rename = {_norm(k): v for k, v in (names or {}).items()}
-    alias = _alias_map(LANDMARK_ALIASES)
-    for point, target in (names or {}).items():
-        if _norm(target) not in alias:
-            raise InputError(f"--map {target}={point}: '{target}' is not a landmark; valid: "
-                             f"{', '.join(LANDMARK_NAMES)}", source=source, field=point)
     ignored = {_norm(n) for n in ignore}
     if not isinstance(max_gap_frames, int) or max_gap_frames < 0:
         raise InputError("must be a whole number of frames >= 0", source=source,
@@ -133,19 +158,13 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         raise InputError("must be 'right' or 'left'", source=source, field="facing",
                          value=facing)
 
-    present = {_norm(p) for p in point_cols}
-    for point, target in (names or {}).items():
-        if _norm(point) not in present:
-            raise InputError(f"--map {target}={point}: the file has no body part '{point}'; it "
-                             f"has {', '.join(point_cols)}", source=source, field=point)
+    rename = checked_name_map(names, list(point_cols), "body part", source)
     # map point names -> landmark names
     chosen: dict[str, tuple[int, int, str]] = {}
     for point, (cx, cy) in point_cols.items():
-        key = _norm(point)
-        target = rename.get(key, point)
-        if key in ignored or _norm(target) in ignored:
+        canon = landmark_of(point, rename, ignored)
+        if canon == "":
             continue
-        canon = alias.get(_norm(target))
         if canon is None:
             raise InputError(f"'{point}' is not a landmark; valid: {', '.join(LANDMARK_NAMES)} "
                              f"(or aliases, see read_landmarks). Ignore it (--ignore {point}; "
