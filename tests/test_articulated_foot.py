@@ -284,7 +284,10 @@ def test_passive_springs_conserve_energy_without_actuation_or_contact(articulate
         return np.max(np.abs(E - E[0]))
 
     scale = 3.0  # J: the kinetic + spring energy exchanged
-    assert drift(SimulationSettings(integrator="adaptive", output_step_s=1e-3)) < 1e-6 * scale
+    # the implicit integrator at its default tolerances, and converging when they tighten
+    assert drift(SimulationSettings(integrator="adaptive", output_step_s=1e-3)) < 1e-5 * scale
+    assert drift(SimulationSettings(integrator="adaptive", rtol=1e-8, atol=1e-10,
+                                    output_step_s=1e-3)) < 1e-8 * scale
     d1 = drift(SimulationSettings(integrator="rk4", dt_s=2e-4, output_step_s=1e-3))
     d2 = drift(SimulationSettings(integrator="rk4", dt_s=1e-4, output_step_s=1e-3))
     assert d2 < 1e-8 * scale

@@ -9,6 +9,15 @@ from ._common import FORCE_HELP, number, output, print_json
 
 
 def _cmd_bench(args) -> int:
+    if args.precision_dynamic:
+        from ..studies.precision_dynamic import dynamic_work_precision, format_dynamic_precision
+
+        doc = dynamic_work_precision()
+        if args.json:
+            print_json(doc)
+        else:
+            print(format_dynamic_precision(doc))
+        return 0
     if args.precision is not None:
         from ..studies.precision import format_precision, run_precision
 
@@ -87,6 +96,10 @@ def add_parsers(sub) -> None:
                    help="instead: the work-precision diagram of the ground job's integrators "
                    "(take-off errors vs evaluations and wall time over rtol/atol and RK4 steps) "
                    "as a table, and as a figure written to FIGURE (e.g. precision.png) if given")
+    s.add_argument("--precision-dynamic", action="store_true",
+                   help="instead: the work-precision table of the implicit integrator on the PD, "
+                   "series-elastic and articulated-foot runs (take-off errors vs evaluations over "
+                   "rtol/atol, against the same runs at 1e-9 / 1e-11; a few minutes)")
     s.set_defaults(func=_cmd_bench)
 
     from ..studies import sweep

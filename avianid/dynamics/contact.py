@@ -230,6 +230,43 @@ class SpringDamperContact:
         f_t = f + (cap - f) * (f > cap) + (-cap - f) * (f < -cap)
         return f_t, f_n
 
+    @property
+    def force_derivatives(self):
+        """f(penetration [m], its rate [m/s], tangential velocity [m/s]) -> the partial
+        derivatives (df_t/d pen, df_t/d rate, df_t/d v_t, df_n/d pen, df_n/d rate,
+        df_n/d v_t) of :attr:`forces` [N/m, N s/m] within the contact mode at that point
+        (the law is piecewise linear; at a kink, the side the masks pick).  Floats."""
+        if self.damping_n_s_per_m is None:
+            return _unresolved_forces
+        return getattr(self, f"_derivatives_{self.friction}")
+
+    def _normal_slopes(self, penetration, penetration_rate):
+        k, c = self.stiffness_n_per_m, self.damping_n_s_per_m
+        f_n = k * penetration + c * penetration_rate
+        on = 1.0 if (f_n > 0.0 and penetration > 0.0) else 0.0
+        return f_n * on, k * on, c * on
+
+    def _derivatives_paper(self, penetration, penetration_rate, tangential_velocity):
+        _, kn, cn = self._normal_slopes(penetration, penetration_rate)
+        ct = -self.tangential_damping_n_s_per_m if penetration > 0.0 else 0.0
+        return 0.0, 0.0, ct, kn, cn, 0.0
+
+    def _derivatives_loaded(self, penetration, penetration_rate, tangential_velocity):
+        _, kn, cn = self._normal_slopes(penetration, penetration_rate)
+        ct = -self.tangential_damping_n_s_per_m if kn > 0.0 else 0.0
+        return 0.0, 0.0, ct, kn, cn, 0.0
+
+    def _derivatives_coulomb(self, penetration, penetration_rate, tangential_velocity):
+        f_n, kn, cn = self._normal_slopes(penetration, penetration_rate)
+        cap = self.friction_coefficient * f_n
+        f = -self.tangential_damping_n_s_per_m * tangential_velocity
+        mu = self.friction_coefficient
+        if f > cap:  # saturated: f_t = mu f_n
+            return mu * kn, mu * cn, 0.0, kn, cn, 0.0
+        if f < -cap:
+            return -mu * kn, -mu * cn, 0.0, kn, cn, 0.0
+        return 0.0, 0.0, -self.tangential_damping_n_s_per_m, kn, cn, 0.0
+
     def static_penetration(self, normal_force_n: float) -> float:
         """delta = F / k [m]."""
         return normal_force_n / self.stiffness_n_per_m

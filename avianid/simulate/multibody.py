@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dposv
 
 from ..conventions import G
 from ..dynamics.actuation import (
@@ -109,6 +110,7 @@ class _Dynamic:
         self.F_c = np.array([by_name[n].damping_n_m_s_per_rad for n in self.passive_names])
         self.F_rest = np.array([by_name[n].rest_angle_rad for n in self.passive_names])
         self.U = np.sort(np.concatenate([np.arange(3), self.D_v, self.F_v])).astype(int)
+        self.UU = np.ix_(self.U, self.U)
         self.free_names = tuple(n for n in names if n not in prescribed)
         self.free_v = np.array([vidx[n] for n in self.free_names], dtype=int)
         self.has_prescribed = bool(prescribed)
@@ -119,6 +121,20 @@ class _Dynamic:
             jid = int(m.frames[fid].parentJoint)
             self.contacts.append((fid, jid, jid == 1))
         self.contact_joints = sorted({j for _, j, root in self.contacts if not root})
+        # on a planar chain (revolute z joints below the root) contact forces enter as
+        # generalised forces: per point, the (velocity index, joint) of the rotations
+        # on its path below the root
+        self.planar_paths = None
+        if all(m.joints[j].shortname() == "JointModelRZ" for j in range(2, m.njoints)):
+            self.planar_paths = []
+            for _, jid, _ in self.contacts:
+                path = []
+                j = jid
+                while j > 1:
+                    path.append((int(m.joints[j].idx_v), j))
+                    j = int(m.parents[j])
+                self.planar_paths.append(path[::-1])
+        self.contact_tau = np.zeros(m.nv)  # the generalised forces of the points off the root
         self.contact_joint_set = frozenset(self.contact_joints)
         self.fext = pin.StdVec_Force()
         for _ in range(m.njoints):
@@ -199,12 +215,18 @@ class _Dynamic:
     # -- the dynamics -------------------------------------------------------------------
 
     def _contact_loads(self, q, v, forces, aux, tau):
-        """Contact forces at (q, v) after forward kinematics: into tau (root points) and
-        self.fext (the others); aux receives (px, py, vt, f_t, f_n) per point."""
+        """Contact forces at (q, v) after forward kinematics: into tau, as generalised
+        forces (points on the root; on a planar chain of revolute z joints, every point:
+        tau_r += (p - o_r) x f over the rotations r on its path), or into self.fext (the
+        others); aux receives (px, py, vt, f_t, f_n) per point."""
         m, d = self.model, self.data
         lwa = pin.LOCAL_WORLD_ALIGNED
         acc = {}
-        for fid, jid, on_root in self.contacts:
+        planar = self.planar_paths is not None and self.external_forces is None
+        oMi = d.oMi
+        tc = self.contact_tau
+        tc[:] = 0.0
+        for i, (fid, jid, on_root) in enumerate(self.contacts):
             # updateFramePlacement returns the placement it wrote: indexing d.oMf costs more
             p = pin.updateFramePlacement(m, d, fid).translation
             vel = pin.getFrameVelocity(m, d, fid, lwa).linear
@@ -215,11 +237,20 @@ class _Dynamic:
                 tau[0] += ft
                 tau[1] += fn
                 tau[2] += (px - q[0]) * fn - (py - q[1]) * ft
+            elif planar:
+                tc[0] += ft
+                tc[1] += fn
+                tc[2] += (px - q[0]) * fn - (py - q[1]) * ft
+                for vi, j in self.planar_paths[i]:
+                    o = oMi[j].translation
+                    tc[vi] += (px - o[0]) * fn - (py - o[1]) * ft
             else:
                 fx, fy, mz = acc.get(jid, (0.0, 0.0, 0.0))
                 acc[jid] = (fx + ft, fy + fn, mz + px * fn - py * ft)
+        if planar:
+            tau += tc
+            return
         fext = self.fext
-        oMi = d.oMi if self.contact_joints else None
         for jid in self.contact_joints:
             fx, fy, mz = acc[jid]
             world = pin.Force(np.array([fx, fy, 0.0]), np.array([0.0, 0.0, mz]))
@@ -264,9 +295,8 @@ class _Dynamic:
         r = pin.rnea(m, d, q, v, a, self.fext)
         M = pin.crba(m, d, q)
         U = self.U
-        Muu = M[np.ix_(U, U)]
-        Muu = np.triu(Muu) + np.triu(Muu, 1).T  # crba fills the upper triangle
-        a[U] = np.linalg.solve(Muu, tau[U] - r[U])
+        # crba fills the upper triangle, which is all the Cholesky solve reads
+        a[U] = dposv(M[self.UU], tau[U] - r[U], lower=0)[1]
         return a
 
     def _add_external(self, q, v) -> None:
@@ -300,7 +330,7 @@ class _Dynamic:
     def generalised_forces(self, q, v, a) -> np.ndarray:
         """rnea with the external forces of the last evaluate(): the generalised force each
         coordinate needs for accelerations a (the torque law's, for free joints)."""
-        return pin.rnea(self.model, self.data, q, v, a, self.fext)
+        return pin.rnea(self.model, self.data, q, v, a, self.fext) - self.contact_tau
 
     def static_residual(self, q, qr, forces) -> np.ndarray:
         """Generalised force balance at rest in posture q (rows y, pitch and free joints):

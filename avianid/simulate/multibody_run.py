@@ -12,8 +12,10 @@ import pinocchio as pin
 from ..conventions import ROOT_COORDINATES, G
 from ..dynamics.actuation import tracking_error_summary
 from ..dynamics.contact import ContactLaw
+from .events_root import switch_parameters
 from .monitor import start_run
 from .multibody import _Dynamic
+from .multibody_jacobian import analytic_jacobian
 from .result import assemble_result, ground_wrench
 
 
@@ -29,13 +31,49 @@ class _MultibodyRun:
         self.forces = law.forces
         nv = dyn.nv
         self.nv = nv
-        # error control on free coordinates only
-        free = np.ones(2 * nv, dtype=bool)
-        free[dyn.P_v] = False
-        free[nv + dyn.P_v] = False
-        self.err_mask = free
         self.ke_data = dyn.model.createData()
         self._nodes = None
+        self._jacobian = analytic_jacobian(dyn, law)
+        self.switch_law = switch_parameters(law)
+        self.switch_data = dyn.model.createData()
+
+    def switch_values(self, s: np.ndarray, ref) -> list[float] | None:
+        """[g_pen, g_load] per contact point at state s (the motion's ref then), whose signs
+        are the contact mode (:mod:`avianid.simulate.events_root`), or None for a contact
+        law that is not a spring-damper.  Kinematics only: no dynamics evaluation."""
+        if self.switch_law is None:
+            return None
+        dyn = self.engine
+        m, d = dyn.model, self.switch_data
+        nv = self.nv
+        q = s[:nv].copy()
+        v = s[nv:].copy()
+        if dyn.has_prescribed:
+            q[dyn.P_v] = ref[0][dyn.P_r]
+            v[dyn.P_v] = ref[1][dyn.P_r]
+        pin.forwardKinematics(m, d, q, v)
+        k, c = self.switch_law
+        out = []
+        lwa = pin.LOCAL_WORLD_ALIGNED
+        for fid, _, _ in dyn.contacts:
+            pen = -float(pin.updateFramePlacement(m, d, fid).translation[1])
+            rate = -float(pin.getFrameVelocity(m, d, fid, lwa).linear[1])
+            out.append(pen)
+            out.append(min(k * pen + c * rate, k * pen))
+        return out
+
+    def jacobian(self, s: np.ndarray, ref):
+        """(ds/dt, its exact Jacobian d(ds/dt)/ds (2 nv, 2 nv)) at state s
+        (:mod:`.multibody_jacobian`), or None where that does not apply (external forces,
+        another joint type or contact law)."""
+        if self._jacobian is None:
+            return None
+        nv = self.nv
+        q = s[:nv].copy()
+        v = s[nv:].copy()
+        a = self.engine.evaluate(q, v, ref[0], ref[1], ref[2], self.forces, [])
+        self.mon.evaluations += 1
+        return np.concatenate((v, a)), self._jacobian(q, v, a)
 
     def deriv(self, s: np.ndarray, ref, aux=None) -> np.ndarray:
         """ds/dt (2 nv,) at state s; ref: (q_ref, v_ref, a_ref) of the motion then; aux, if

@@ -1,11 +1,18 @@
-"""Radau IIA of order 5 (scipy; implicit, L-stable) with error control, for stiff runs.
+"""Radau IIA of order 5 (implicit, L-stable; :mod:`avianid.simulate.radau_iia`) with
+error control, for stiff runs.
 
 The free foot is light and sits on ground springs and dampers sized for the whole bird,
 and the friction damper is stiff: eigenvalues reach 1e5-1e6 /s, which no explicit method
-crosses in reasonable time.  Contact switches are located on the dense output of the step
-in which the contact mode changes (bisection to ``event_tolerance_s``) and the integration
-restarts just after each one, so every step lies within one smooth piece of the contact
-law.
+crosses in reasonable time.  The Newton matrix uses the exact Jacobian at each stage
+(:mod:`avianid.simulate.multibody_jacobian`; forward differences where that does not
+apply, with external forces, and then one Jacobian per step, reused).  Contact switches
+are the sign changes of the penetration and the unclamped normal force of each point
+(:mod:`avianid.simulate.events_root`, from the kinematics alone): a trial step in which
+one changes sign is redone to end just past it before its error test (or, when the
+redo's own polynomial puts it just beyond its end, crosses it along that polynomial), and
+the integration restarts there, so every step lies within one smooth piece of the
+contact law.  A switch not seen that way (none seen in the bundled runs) is bisected on
+the step's dense output to ``event_tolerance_s``.
 """
 
 from __future__ import annotations
@@ -13,7 +20,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SimulationError
+from .events_root import illinois
 from .monitor import output_grid
+from .radau_iia import RadauIIA, RadauIIAStageJacobians
 from .switching import bisect_switch, contact_mode, loaded_mask, record_surface, record_transition
 from .tables import _ReferenceTable
 from .tolerances import table_step, tolerances
@@ -27,8 +36,6 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
     t0, t1: span [s]
     s0: the full state (q, v) (2 nv,)
     """
-    from scipy.integrate import Radau
-
     st = run.settings
     mon = run.mon
     rtol, atol = tolerances(st, "radau")
@@ -44,24 +51,68 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
             r = cache[t] = table([t])[0]
         return r
 
+    def prefetch(times) -> None:
+        """The motion at a step's stage times, in one table lookup."""
+        if len(cache) > 256:
+            cache.clear()
+        cache.update(zip(times.tolist(), table(times), strict=True))
+
     bd = mon.breakdown
-    for key in ("stages", "jacobian", "contact_checks"):
+    for key in ("stages", "jacobian", "contact_checks", "step_ends", "switch_location"):
         bd.setdefault(key, 0)
 
     def fun(t, s):
         bd["stages"] += 1
         return run.deriv(s, ref_at(t))
 
+    def with_aux(t, s):
+        aux = []
+        return run.deriv(s, ref_at(t), aux), aux
+
+    width = 0.25 * st.event_tolerance_s
+
+    def locate(ta, ya, h, Q, u_max=1.0):
+        """Just past the first contact switch on a trial step's polynomial (theta in
+        [0, u_max]), or None."""
+        def values(u):
+            return run.switch_values(ya + np.array([u, u * u, u * u * u]) @ Q, ref_at(ta + u * h))
+
+        ga = run.switch_values(ya, ref_at(ta))
+        if ga is None:
+            return None
+        bd["switch_location"] += 1
+        gb = values(1.0)
+        best = None
+        for j, (a, b) in enumerate(zip(ga, gb, strict=True)):
+            if (a > 0.0) != (b > 0.0):
+                _, hi = illinois(lambda u, j=j: values(u)[j], 0.0, 1.0, a, b, width / h)
+                best = hi if best is None else min(best, hi)
+        if best is None and u_max > 1.0:
+            gc = values(u_max)
+            for j, (b, c) in enumerate(zip(gb, gc, strict=True)):
+                if (b > 0.0) != (c > 0.0):
+                    _, hi = illinois(lambda u, j=j: values(u)[j], 1.0, u_max, b, c, width / h)
+                    best = hi if best is None else min(best, hi)
+        return None if best is None else ta + best * h
+
+    def step_end(t, s):
+        bd["step_ends"] += 1
+        return with_aux(t, s)
+
     def aux_at(t, s):
         bd["contact_checks"] += 1
-        aux = []
-        run.deriv(s, ref_at(t), aux)
-        return aux
+        return with_aux(t, s)[1]
+
+    exact = run.jacobian(np.asarray(s0, dtype=float), ref_at(t0)) is not None
+
+    def stage_jac(t, s):
+        bd["jacobian"] += 1
+        return run.jacobian(s, ref_at(t))
 
     def jac(t, s):
-        # forward differences with bounded steps: scipy's own num_jac grows the step
-        # without limit for a coordinate that has no effect (the root height in
-        # flight) until it perturbs it by 1e300
+        # forward differences with bounded steps (growing the step without limit for a
+        # coordinate that has no effect, the root height in flight, would perturb it by
+        # 1e300)
         ref = ref_at(t)
         bd["jacobian"] += s.size + 1
         f0 = run.deriv(s, ref)
@@ -79,7 +130,8 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
     mon.out_t.append(t0)
     mon.out_s.append(s.copy())
     i_out = 1
-    aux = aux_at(t, s)
+    bd["contact_checks"] += 1
+    f, aux = with_aux(t, s)
     mon.check_contacts(t, aux)
     mon.track_peak(aux)
     mode, loaded = contact_mode(aux), loaded_mask(aux)
@@ -88,17 +140,12 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
     stalled = 0
     eps = st.event_tolerance_s
     while t < t1:
-        solver = Radau(
-            fun,
-            t,
-            s,
-            t1,
-            rtol=rtol,
-            atol=atol,
-            max_step=st.max_step_s,
-            first_step=max(min(h0, t1 - t), 1e-12),
-            jac=jac,
-        )
+        options = dict(rtol=rtol, atol=atol, max_step=st.max_step_s, first_step=max(min(h0, t1 - t), 1e-12),
+                       f0=f, fun_end=step_end, locate=locate, event_width=st.event_tolerance_s)
+        if exact:
+            solver = RadauIIAStageJacobians(fun, stage_jac, t, s, t1, prefetch=prefetch, **options)
+        else:
+            solver = RadauIIA(fun, jac, t, s, t1, **options)
         restart = False
         while solver.status == "running":
             steps += 1
@@ -116,16 +163,28 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
             ta, tb, sb = solver.t_old, solver.t, solver.y
             if not np.all(np.isfinite(sb)):
                 mon.fail_nonfinite(tb)
-            auxb = aux_at(tb, sb)
+            auxb = solver.end_extra  # the contact entries at the step's end
             dense = None
-            if contact_mode(auxb) != mode:
+            if solver.cross_to is not None:
+                # the step ends just short of a located switch: cross it on its polynomial
+                dense = solver.dense_output()
+                tb = min(solver.cross_to, t1)
+                sb = dense(tb)
+                bd["contact_checks"] += 1
+                f, auxb = with_aux(tb, sb)
+                restart = True
+            elif contact_mode(auxb) != mode and solver.ended_at_switch:
+                restart = True  # the step ends just past the switch it was redone to meet
+                f = solver.f
+            elif contact_mode(auxb) != mode:
                 dense = solver.dense_output()
                 def changed(x, dense=dense, mode=mode):
                     return contact_mode(aux_at(x, dense(x))) != mode
 
                 _, hi = bisect_switch(changed, ta, tb, 0.25 * eps)
                 tb, sb = hi, dense(hi)
-                auxb = aux_at(tb, sb)
+                bd["contact_checks"] += 1
+                f, auxb = with_aux(tb, sb)
                 restart = True
             if i_out < n_out and out_grid[i_out] <= tb:
                 dense = dense or solver.dense_output()
@@ -153,7 +212,8 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
                         "default), a softer contact or more damping",
                         time=tb,
                     )
-                h0 = solver.step_size if solver.step_size else h0
+                h0 = (solver.h_met if solver.ended_at_switch and solver.h_met
+                      else solver.step_size or h0)
                 t, s, mode = tb, sb, contact_mode(auxb)
                 break
             t, s = tb, sb

@@ -4,10 +4,16 @@ leave them None)."""
 from __future__ import annotations
 
 # (rtol, atol) of each adaptive method where the settings leave them None, picked from
-# work-precision diagrams on the bundled firm-ground trial (avianid.studies.precision):
-# Dormand-Prince's steps in contact are bounded by stability rather than accuracy, so a
-# loose atol costs little accuracy there; Radau's results drift beyond 1e-5 / 1e-7
-DEFAULT_TOLERANCES: dict[str, tuple[float, float]] = {"dp5": (1e-7, 1e-5), "radau": (1e-5, 1e-7)}
+# work-precision diagrams on the bundled firm-ground trial: Dormand-Prince's
+# (avianid.studies.precision) steps in contact are bounded by stability rather than
+# accuracy, so a loose atol costs little accuracy there; Radau's
+# (avianid.studies.precision_dynamic: PD, series-elastic and articulated-foot runs against
+# the same runs at 1e-9 / 1e-11) keep their take-off within 5e-7 in speed and 1e-4 deg at
+# 1e-5 / 1e-6, 100 times inside the 0.01 % / 0.01 deg target, and every neighbouring point
+# (rtol 1e-6..1e-4, atol 1e-7..1e-5) at least 10 times inside, where 1e-4 / 1e-7 is only
+# 1.3 times inside (the articulated foot's angle: the located contact events move with
+# the tolerances, so the errors do not fall monotonically)
+DEFAULT_TOLERANCES: dict[str, tuple[float, float]] = {"dp5": (1e-7, 1e-5), "radau": (1e-5, 1e-6)}
 
 
 def tolerances(settings, method: str) -> tuple[float, float]:

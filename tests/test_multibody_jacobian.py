@@ -1,0 +1,166 @@
+"""The exact Jacobian of the multibody engine (avianid.simulate.multibody_jacobian)
+against central differences of the engine's own state derivative, on the bundled guinea
+fowl with PD joints, series-elastic joints and the articulated foot, and under each
+friction law; the contact law's slopes against differences; the chain-root copy's RNEA
+derivatives against differences of RNEA."""
+
+from __future__ import annotations
+
+import importlib
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from avianid.conventions import G
+from avianid.dynamics.actuation import Actuation
+from avianid.dynamics.contact import SpringDamperContact
+from avianid.jobs.ground import run_ground, simulation_options
+from avianid.kinematics.trials import DEFAULT_TRIALS, load_trial
+from avianid.model.bird import load_bird
+from avianid.simulate import SimulationSettings
+from avianid.simulate.multibody_jacobian import analytic_jacobian, chain_root_model
+
+api = importlib.import_module("avianid.simulate.api")
+
+
+class _Captured(Exception):
+    pass
+
+
+@pytest.fixture(scope="module")
+def birds():
+    bird = load_bird("guinea_fowl", "ground", wings=False)
+    foot = load_bird("guinea_fowl", "ground", wings=False, foot="articulated")
+    motion = load_trial(DEFAULT_TRIALS["ground"], wings=False, limits=bird.joint_limits()).motion
+    return bird, foot, motion
+
+
+def _run(birds, case: str, contact="firm"):
+    """The multibody run object (set up, at its start state) of one dynamic case."""
+    bird, foot, motion = birds
+    mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
+    b, kw = {"pd": (bird, {"actuation": Actuation.pd(1e4)}),
+             "elastic": (bird, {"actuation": Actuation.elastic(10.0 * mgl)}),
+             "foot": (foot, simulation_options(foot="articulated"))}[case]
+    box = {}
+
+    def capture(run_class, engine, law, settings, local, t0, t1, s0, wall0):
+        box.update(run=run_class(engine, law, settings, 0.05), t0=t0, s0=s0)
+        raise _Captured
+
+    original = api._integrate
+    api._integrate = capture
+    try:
+        run_ground(b, motion, contact, SimulationSettings(integrator="adaptive"), **kw)
+    except _Captured:
+        pass
+    finally:
+        api._integrate = original
+    return box["run"], box["t0"], box["s0"]
+
+
+def _central_differences(run, s, ref):
+    n = s.size
+    J = np.empty((n, n))
+    for i in range(n):
+        h = 1e-7 * max(abs(s[i]), 1e-2)
+        sp, sm = s.copy(), s.copy()
+        sp[i] += h
+        sm[i] -= h
+        J[:, i] = (run.deriv(sp, ref) - run.deriv(sm, ref)) / (2 * h)
+    return J
+
+
+def _states(run, t0, s0, n=4, seed=0):
+    """Start states with random joint and root velocities and offsets: toes in and out of
+    the ground, loaded and not."""
+    rng = np.random.default_rng(seed)
+    nv = run.nv
+    for k in range(n):
+        s = s0.copy()
+        s[:nv] += rng.normal(0, 0.01, nv)
+        s[1] = s0[1] - 2e-5 * k + 1e-5
+        s[nv:] += rng.normal(0, 0.3, nv)
+        r = run.engine.reference(np.array([t0 + 0.02 * k]))
+        yield s, (r[0][0], r[1][0], r[2][0])
+
+
+@pytest.mark.parametrize("case", ["pd", "elastic", "foot"])
+def test_jacobian_equals_central_differences(birds, case):
+    """Every row within 1e-5 of its largest entry (the differences' own noise is ~1e-7
+    there: entries reach 1e9 /s^2 on the light foot), and ds/dt exactly the engine's."""
+    run, t0, s0 = _run(birds, case)
+    for s, ref in _states(run, t0, s0):
+        f, J = run.jacobian(s, ref)
+        np.testing.assert_allclose(f, run.deriv(s, ref), rtol=1e-14, atol=1e-12)
+        Jd = _central_differences(run, s, ref)
+        for i in range(J.shape[0]):
+            scale = np.max(np.abs(Jd[i]))
+            assert np.max(np.abs(J[i] - Jd[i])) <= 1e-5 * scale + 1e-9, (case, i)
+
+
+@pytest.mark.parametrize("friction", ["loaded", "coulomb"])
+def test_jacobian_under_other_friction_laws(birds, friction):
+    run, t0, s0 = _run(birds, "pd", SpringDamperContact(friction=friction, friction_coefficient=0.3))
+    for s, ref in _states(run, t0, s0, seed=1):
+        _, J = run.jacobian(s, ref)
+        Jd = _central_differences(run, s, ref)
+        for i in range(J.shape[0]):
+            assert np.max(np.abs(J[i] - Jd[i])) <= 1e-5 * np.max(np.abs(Jd[i])) + 1e-9
+
+
+@pytest.mark.parametrize("friction", ["paper", "loaded", "coulomb"])
+def test_contact_slopes_equal_differences(friction):
+    """Away from the kinks, each law's force_derivatives are the slopes of its forces."""
+    law = SpringDamperContact(friction=friction, friction_coefficient=0.3).resolved(1.0, 2)
+    rng = np.random.default_rng(2)
+    checked = 0
+    for _ in range(200):
+        x = np.array([rng.uniform(-1e-3, 2e-3), rng.uniform(-0.3, 0.3), rng.uniform(-0.5, 0.5)])
+        d = np.array(law.force_derivatives(*x)).reshape(2, 3)
+        num = np.empty((2, 3))
+        for j in range(3):
+            h = 1e-4 * max(abs(x[j]), 1e-3)  # the laws are piecewise linear
+            xp, xm = x.copy(), x.copy()
+            xp[j] += h
+            xm[j] -= h
+            fp, fm = np.array(law.forces(*xp)), np.array(law.forces(*xm))
+            num[:, j] = (fp - fm) / (2 * h)
+        # skip points within a difference step of a kink (the slope jumps there)
+        steps = np.diag([1e-4 * max(abs(xj), 1e-3) for xj in x])
+        slopes = {tuple(np.round(law.force_derivatives(*(x + sg * e)), 9)) for e in steps for sg in (-1, 1)}
+        if len(slopes) > 1:
+            continue
+        np.testing.assert_allclose(d, num, rtol=1e-7, atol=1e-6)
+        checked += 1
+    assert checked > 50
+
+
+def test_chain_root_model_has_the_same_dynamics_and_exact_derivatives(birds):
+    model = birds[1].model.copy()
+    model.armature[:] = np.linspace(1e-4, 3e-4, model.nv)
+    chain = chain_root_model(model)
+    dm, dc = model.createData(), chain.createData()
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        q, v, a = rng.normal(0, 0.5, model.nq), rng.normal(0, 1, model.nv), rng.normal(0, 1, model.nv)
+        np.testing.assert_allclose(pin.rnea(chain, dc, q, v, a), pin.rnea(model, dm, q, v, a), atol=1e-12)
+        dq, dv, M = (np.array(x) for x in pin.computeRNEADerivatives(chain, dc, q, v, a))
+        eye = np.eye(model.nv) * 1e-6
+
+        def rnea(dq=0.0, dv=0.0, q=q, v=v, a=a):
+            return pin.rnea(model, dm, q + dq, v + dv, a)
+
+        nq = np.array([(rnea(dq=e) - rnea(dq=-e)) / 2e-6 for e in eye]).T
+        nvv = np.array([(rnea(dv=e) - rnea(dv=-e)) / 2e-6 for e in eye]).T
+        np.testing.assert_allclose(dq, nq, atol=1e-7)
+        np.testing.assert_allclose(dv, nvv, atol=1e-7)
+        Mc = pin.crba(model, dm, q)
+        np.testing.assert_allclose(np.triu(M), np.triu(Mc), atol=1e-12)
+
+
+def test_external_forces_fall_back_to_differences(birds):
+    run, _, _ = _run(birds, "pd")
+    run.engine.external_forces = lambda q, v: [pin.Force.Zero()] * run.engine.model.njoints
+    assert analytic_jacobian(run.engine, run.law) is None
