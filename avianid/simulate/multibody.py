@@ -135,6 +135,7 @@ class _Dynamic:
                     j = int(m.parents[j])
                 self.planar_paths.append(path[::-1])
         self.contact_tau = np.zeros(m.nv)  # the generalised forces of the points off the root
+        self.path_joints = sorted({j for path in self.planar_paths or [] for _, j in path})
         self.contact_joint_set = frozenset(self.contact_joints)
         self.fext = pin.StdVec_Force()
         for _ in range(m.njoints):
@@ -224,31 +225,42 @@ class _Dynamic:
         acc = {}
         planar = self.planar_paths is not None and self.external_forces is None
         oMi = d.oMi
-        tc = self.contact_tau
-        tc[:] = 0.0
+        tc = None
+        if planar and self.path_joints:
+            # the origins of the joints on the paths (all points share them), as floats
+            origin = {j: oMi[j].translation[:2].tolist() for j in self.path_joints}
+            tc = [0.0] * self.nv
+        q0, q1 = float(q[0]), float(q[1])
+        rx = ry = rz = 0.0  # the root's generalised forces from the points on it
         for i, (fid, jid, on_root) in enumerate(self.contacts):
             # updateFramePlacement returns the placement it wrote: indexing d.oMf costs more
-            p = pin.updateFramePlacement(m, d, fid).translation
-            vel = pin.getFrameVelocity(m, d, fid, lwa).linear
-            px, py, vx, vy = float(p[0]), float(p[1]), float(vel[0]), float(vel[1])
+            px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
+            vx, vy = pin.getFrameVelocity(m, d, fid, lwa).linear[:2].tolist()
             ft, fn = forces(-py, -vy, vx)
             aux.append((px, py, vx, ft, fn))
             if on_root:
-                tau[0] += ft
-                tau[1] += fn
-                tau[2] += (px - q[0]) * fn - (py - q[1]) * ft
+                rx += ft
+                ry += fn
+                rz += (px - q0) * fn - (py - q1) * ft
             elif planar:
                 tc[0] += ft
                 tc[1] += fn
-                tc[2] += (px - q[0]) * fn - (py - q[1]) * ft
+                tc[2] += (px - q0) * fn - (py - q1) * ft
                 for vi, j in self.planar_paths[i]:
-                    o = oMi[j].translation
-                    tc[vi] += (px - o[0]) * fn - (py - o[1]) * ft
+                    ox, oy = origin[j]
+                    tc[vi] += (px - ox) * fn - (py - oy) * ft
             else:
                 fx, fy, mz = acc.get(jid, (0.0, 0.0, 0.0))
                 acc[jid] = (fx + ft, fy + fn, mz + px * fn - py * ft)
+        tau[0] += rx
+        tau[1] += ry
+        tau[2] += rz
+        if tc is None:
+            self.contact_tau[:] = 0.0
+        else:
+            self.contact_tau[:] = tc
+            tau += self.contact_tau
         if planar:
-            tau += tc
             return
         fext = self.fext
         for jid in self.contact_joints:
