@@ -38,6 +38,7 @@ from ..dynamics.actuation import (
 )
 from ..errors import InputError, UnknownNameError
 from .inputs import _body_frame_id, _check_planar_root, _frame_ids, _model_mass, _motion_columns
+from .multibody_contacts import ContactLoads
 
 
 def articulated_foot_joints(
@@ -121,21 +122,7 @@ class _Dynamic:
             jid = int(m.frames[fid].parentJoint)
             self.contacts.append((fid, jid, jid == 1))
         self.contact_joints = sorted({j for _, j, root in self.contacts if not root})
-        # on a planar chain (revolute z joints below the root) contact forces enter as
-        # generalised forces: per point, the (velocity index, joint) of the rotations
-        # on its path below the root
-        self.planar_paths = None
-        if all(m.joints[j].shortname() == "JointModelRZ" for j in range(2, m.njoints)):
-            self.planar_paths = []
-            for _, jid, _ in self.contacts:
-                path = []
-                j = jid
-                while j > 1:
-                    path.append((int(m.joints[j].idx_v), j))
-                    j = int(m.parents[j])
-                self.planar_paths.append(path[::-1])
-        self.contact_tau = np.zeros(m.nv)  # the generalised forces of the points off the root
-        self.path_joints = sorted({j for path in self.planar_paths or [] for _, j in path})
+        self.loads = ContactLoads(m, self.contacts)
         self.contact_joint_set = frozenset(self.contact_joints)
         self.fext = pin.StdVec_Force()
         for _ in range(m.njoints):
@@ -216,57 +203,11 @@ class _Dynamic:
     # -- the dynamics -------------------------------------------------------------------
 
     def _contact_loads(self, q, v, forces, aux, tau):
-        """Contact forces at (q, v) after forward kinematics: into tau, as generalised
-        forces (points on the root; on a planar chain of revolute z joints, every point:
-        tau_r += (p - o_r) x f over the rotations r on its path), or into self.fext (the
-        others); aux receives (px, py, vt, f_t, f_n) per point."""
-        m, d = self.model, self.data
-        lwa = pin.LOCAL_WORLD_ALIGNED
-        acc = {}
-        planar = self.planar_paths is not None and self.external_forces is None
-        oMi = d.oMi
-        tc = None
-        if planar and self.path_joints:
-            # the origins of the joints on the paths (all points share them), as floats
-            origin = {j: oMi[j].translation[:2].tolist() for j in self.path_joints}
-            tc = [0.0] * self.nv
-        q0, q1 = float(q[0]), float(q[1])
-        rx = ry = rz = 0.0  # the root's generalised forces from the points on it
-        for i, (fid, jid, on_root) in enumerate(self.contacts):
-            # updateFramePlacement returns the placement it wrote: indexing d.oMf costs more
-            px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
-            vx, vy = pin.getFrameVelocity(m, d, fid, lwa).linear[:2].tolist()
-            ft, fn = forces(-py, -vy, vx)
-            aux.append((px, py, vx, ft, fn))
-            if on_root:
-                rx += ft
-                ry += fn
-                rz += (px - q0) * fn - (py - q1) * ft
-            elif planar:
-                tc[0] += ft
-                tc[1] += fn
-                tc[2] += (px - q0) * fn - (py - q1) * ft
-                for vi, j in self.planar_paths[i]:
-                    ox, oy = origin[j]
-                    tc[vi] += (px - ox) * fn - (py - oy) * ft
-            else:
-                fx, fy, mz = acc.get(jid, (0.0, 0.0, 0.0))
-                acc[jid] = (fx + ft, fy + fn, mz + px * fn - py * ft)
-        tau[0] += rx
-        tau[1] += ry
-        tau[2] += rz
-        if tc is None:
-            self.contact_tau[:] = 0.0
-        else:
-            self.contact_tau[:] = tc
-            tau += self.contact_tau
-        if planar:
-            return
-        fext = self.fext
-        for jid in self.contact_joints:
-            fx, fy, mz = acc[jid]
-            world = pin.Force(np.array([fx, fy, 0.0]), np.array([0.0, 0.0, mz]))
-            fext[jid] = oMi[jid].actInv(world)
+        """Contact forces at (q, v) after forward kinematics into tau or self.fext
+        (:class:`avianid.simulate.multibody_contacts.ContactLoads`); aux receives
+        (px, py, vt, f_t, f_n) per point."""
+        self.loads(self.model, self.data, q, v, forces, aux, tau, self.fext,
+                   planar=self.external_forces is None)
 
     def _feedforward(self, qr, vr, ar) -> np.ndarray:
         """Inverse-dynamics torques of the reference with the foot held at its start pose."""
@@ -342,7 +283,7 @@ class _Dynamic:
     def generalised_forces(self, q, v, a) -> np.ndarray:
         """rnea with the external forces of the last evaluate(): the generalised force each
         coordinate needs for accelerations a (the torque law's, for free joints)."""
-        return pin.rnea(self.model, self.data, q, v, a, self.fext) - self.contact_tau
+        return pin.rnea(self.model, self.data, q, v, a, self.fext) - self.loads.contact_tau
 
     def static_residual(self, q, qr, forces) -> np.ndarray:
         """Generalised force balance at rest in posture q (rows y, pitch and free joints):
