@@ -111,28 +111,26 @@ class MultibodyJacobian:
         np.subtract(self.dQ0, dtq, out=dQ)
         np.subtract(self.dV0, dtv, out=dV)
         law_d, law_f = self.derivatives, self.forces
-        n_s = nv
-        # per contact point: rows x and y of J_p, of dv_p/dq and of df/dp J_p +
-        # df/dv_p dv_p/dq (K) and df/dv_p J_p (Kv); and H, all on floats
-        Jr, Kr, Kvr = [], [], []
-        H = [[0.0] * n_s for _ in range(n_s)]
+        # per contact point: rows x and y of J_p and of dv_p/dq, the slopes of its force and
+        # H (nv x nv), on floats; then d tau_c/dq = H + J^T (df/dp J + df/dv dv/dq) and
+        # d tau_c/dv = J^T df/dv J over all points at once
+        jxs, jys, dxs, dys, slopes = [], [], [], [], []
+        H = [[0.0] * nv for _ in range(nv)]
         vv = v.tolist()
         for fid, path in self.points:
-            p = pin.updateFramePlacement(m, d, fid).translation
-            px, py = float(p[0]), float(p[1])
+            px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
             rx, ry, cols, w = [], [], [], []
             for vi, j in path:
                 if j == 1:
                     ox, oy = float(q[0]), float(q[1])
                 else:
-                    o = oMi[j].translation
-                    ox, oy = float(o[0]), float(o[1])
+                    ox, oy = oMi[j].translation[:2].tolist()
                 rx.append(px - ox)
                 ry.append(py - oy)
                 cols.append(vi)
                 w.append(vv[vi])
-            jx = [0.0] * n_s
-            jy = [0.0] * n_s
+            jx = [0.0] * nv
+            jy = [0.0] * nv
             jx[0] = jy[1] = 1.0
             vx, vy = vv[0], vv[1]
             for c, ax, ay, wi in zip(cols, rx, ry, w, strict=True):
@@ -141,12 +139,12 @@ class MultibodyJacobian:
                 vx -= wi * ay
                 vy += wi * ax
             pen, rate = -py, -vy
-            ft_pen, ft_rate, ft_vt, fn_pen, fn_rate, fn_vt = law_d(pen, rate, vx)
+            d_law = law_d(pen, rate, vx)  # d(f_t, f_n)/d(pen, rate, v_t)
             ft, fn = law_f(pen, rate, vx)
             # dv_p/dq_m = -sum_r w_r (p - o_later(r, m)); H[r, m] = -f . (p - o_later(r, m))
             k = len(cols)
-            dx = [0.0] * n_s
-            dy = [0.0] * n_s
+            dx = [0.0] * nv
+            dy = [0.0] * nv
             for b in range(k):
                 sx = sy = 0.0
                 for a_ in range(k):
@@ -156,17 +154,19 @@ class MultibodyJacobian:
                     H[cols[a_]][cols[b]] -= ft * rx[L] + fn * ry[L]
                 dx[cols[b]] = -sx
                 dy[cols[b]] = -sy
-            # f_t, f_n depend on (pen = -py, rate = -vy, vt = vx)
-            gtx, gty = ft_vt, -ft_rate  # df_t / d(vx, vy)
-            gnx, gny = fn_vt, -fn_rate  # df_n / d(vx, vy)
-            Jr += [jx, jy]
-            Kr.append([-ft_pen * b_ + gtx * e + gty * g for b_, e, g in zip(jy, dx, dy, strict=True)])
-            Kr.append([-fn_pen * b_ + gnx * e + gny * g for b_, e, g in zip(jy, dx, dy, strict=True)])
-            Kvr.append([gtx * e + gty * g for e, g in zip(jx, jy, strict=True)])
-            Kvr.append([gnx * e + gny * g for e, g in zip(jx, jy, strict=True)])
-        JT = np.array(Jr).T
-        dQ += np.array(H) + JT @ np.array(Kr)
-        dV += JT @ np.array(Kvr)
+            jxs.append(jx)
+            jys.append(jy)
+            dxs.append(dx)
+            dys.append(dy)
+            slopes.append(d_law)
+        Jx, Jy, Dx, Dy = np.array(jxs), np.array(jys), np.array(dxs), np.array(dys)  # (points, nv)
+        # columns: df_t/d(pen, rate, vt), df_n/d(...); pen = -py, rate = -vy, vt = vx
+        g = np.array(slopes)
+        t_pen, t_rate, t_vt, n_pen, n_rate, n_vt = (g[:, i:i + 1] for i in range(6))
+        Kt = -t_pen * Jy + t_vt * Dx - t_rate * Dy  # d f_t/dq
+        Kn = -n_pen * Jy + n_vt * Dx - n_rate * Dy  # d f_n/dq
+        dQ += np.array(H) + Jx.T @ Kt + Jy.T @ Kn
+        dV += Jx.T @ (t_vt * Jx - t_rate * Jy) + Jy.T @ (n_vt * Jx - n_rate * Jy)
         J = np.zeros((2 * nv, 2 * nv))
         if self.all_free:
             J[:nv, nv:] = self.identity
