@@ -28,6 +28,25 @@ from .tables import _ReferenceTable
 from .tolerances import table_step, tolerances
 
 
+def initial_step(fun, t: float, y: np.ndarray, f: np.ndarray, rtol: float, atol: float,
+                 h_max: float) -> float:
+    """A first step [s] from (t, y) with derivative f for an error estimate of order 3
+    (Hairer, Norsett & Wanner I, sec. II.4: the size at which an Euler step's change of f
+    meets the tolerance); one evaluation of fun."""
+    scale = atol + np.abs(y) * rtol
+    d0 = float(np.sqrt(np.mean((y / scale) ** 2)))
+    d1 = float(np.sqrt(np.mean((f / scale) ** 2)))
+    h = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+    h = min(h, h_max)
+    f1 = fun(t + h, y + h * f)
+    d2 = float(np.sqrt(np.mean(((f1 - f) / scale) ** 2))) / h
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** 0.25
+    return min(100.0 * h, h1, h_max)
+
+
 def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
     """Integrate a multibody run from s0 at t0 [s] to t1 [s] (outputs into run.mon).
 
@@ -212,9 +231,12 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
                         "default), a softer contact or more damping",
                         time=tb,
                     )
-                h0 = (solver.h_met if solver.ended_at_switch and solver.h_met
-                      else solver.step_size or h0)
+                h_met = (solver.h_met if solver.ended_at_switch and solver.h_met
+                         else solver.step_size or h0)
                 t, s, mode = tb, sb, contact_mode(auxb)
+                # the law changed: the step that met the switch may be too long for the
+                # transient that follows it (a toe's impact on the light foot)
+                h0 = min(h_met, initial_step(fun, t, s, f, rtol, atol, h_met))
                 break
             t, s = tb, sb
         if not restart:

@@ -47,7 +47,7 @@ class SimulationSettings:
     dt_s:         RK4 step [s] (paper: 1e-5).  Shortened slightly so it divides the span.
     rtol, atol:   adaptive error tolerances (relative; absolute in SI units of the state);
                   None: the method's own (:data:`avianid.simulate.integrators.DEFAULT_TOLERANCES`,
-                  Dormand-Prince 1e-7 / 1e-5, Radau 1e-5 / 1e-6), picked from measured
+                  Dormand-Prince 1e-7 / 1e-5, Radau 1e-5 / 1e-7), picked from measured
                   work-precision diagrams (``avianid bench --precision``): on the bundled
                   firm-ground trial they keep the take-off speed within 0.01 % and the
                   angle within 0.01 deg of the fine reference.

@@ -6,14 +6,15 @@ from __future__ import annotations
 # (rtol, atol) of each adaptive method where the settings leave them None, picked from
 # work-precision diagrams on the bundled firm-ground trial: Dormand-Prince's
 # (avianid.studies.precision) steps in contact are bounded by stability rather than
-# accuracy, so a loose atol costs little accuracy there; Radau's
-# (avianid.studies.precision_dynamic: PD, series-elastic and articulated-foot runs against
-# the same runs at 1e-9 / 1e-11) keep their take-off within 5e-7 in speed and 1e-4 deg at
-# 1e-5 / 1e-6, 100 times inside the 0.01 % / 0.01 deg target, and every neighbouring point
-# (rtol 1e-6..1e-4, atol 1e-7..1e-5) at least 10 times inside, where 1e-4 / 1e-7 is only
-# 1.3 times inside (the articulated foot's angle: the located contact events move with
-# the tolerances, so the errors do not fall monotonically)
-DEFAULT_TOLERANCES: dict[str, tuple[float, float]] = {"dp5": (1e-7, 1e-5), "radau": (1e-5, 1e-6)}
+# accuracy, so a loose atol costs little accuracy there.  Radau's
+# (avianid.studies.precision_dynamic: the PD, series-elastic and articulated-foot runs
+# against the same runs at 1e-9 / 1e-11): the articulated foot's take-off angle is the
+# sensitive figure (its stutter's touch-down time moves with the position error, ~atol /
+# speed), and varying the step sequence (first steps after switches, max_step_s) spreads
+# it to 8.9e-3 deg at 1e-5 / 1e-6, the edge of the 0.01 deg target, but to 3e-4 deg at
+# 1e-5 / 1e-7 (1.8e-6 in speed) for 12 % more evaluations, and 1.2e-5 deg at 1e-6 / 1e-7
+# for 47 % more
+DEFAULT_TOLERANCES: dict[str, tuple[float, float]] = {"dp5": (1e-7, 1e-5), "radau": (1e-5, 1e-7)}
 
 
 def tolerances(settings, method: str) -> tuple[float, float]:

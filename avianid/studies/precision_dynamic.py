@@ -8,8 +8,9 @@ atol 1e-11 (a self-convergence reference: no explicit method is affordable on th
 stiff runs; RK4 is stable on the PD run only below ~4e-6 s, and the tests compare the two
 there).  Each point carries its work (dynamics evaluations, wall time) and its take-off
 errors.  The default (``avianid.simulate.tolerances.DEFAULT_TOLERANCES["radau"]``) was
-picked from this table; each run re-checks it against the 0.01 % / 0.01 deg target
-(``defaults_within_target``).
+picked from this table and from the spread of the articulated foot's take-off over
+perturbed step sequences (see that module); each run re-checks it against the 0.01 % /
+0.01 deg target (``defaults_within_target``).
 """
 
 from __future__ import annotations
