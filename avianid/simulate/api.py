@@ -24,9 +24,6 @@ from .centroidal import _Engine, _equilibrium
 from .centroidal_run import _CentroidalRun
 from .inputs import _run_span, resolve_contact
 from .integrators import integrator_function
-from .multibody import _Dynamic
-from .multibody_run import _MultibodyRun
-from .multibody_start import start_state
 from .result import SimulationResult
 from .settings import PrescribedMotion, SimulationSettings
 
@@ -128,6 +125,11 @@ def _simulate_multibody(
     model, motion, contact, settings, contact_frames, body_frame, initial_state, actuation, passive, wall0,
     external_forces=None,
 ) -> SimulationResult:
+    # the multibody engine is imported where a run needs it (kinematic runs never do)
+    from .multibody import _Dynamic
+    from .multibody_run import _MultibodyRun
+    from .multibody_start import start_state
+
     dyn = _Dynamic(model, motion, contact_frames, body_frame, actuation, passive)
     dyn.external_forces = external_forces
     law = resolve_contact(contact, dyn.mass, len(dyn.contacts))

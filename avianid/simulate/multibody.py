@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg.lapack import dposv
 
 from ..conventions import G
 from ..dynamics.actuation import (
@@ -59,6 +58,9 @@ class _Dynamic:
     """Model, motion and torque laws of a dynamic run: validation and the Pinocchio side."""
 
     def __init__(self, model, motion, contact_frames, body_frame, actuation: Actuation, passive):
+        from scipy.linalg.lapack import dposv  # here: scipy.linalg costs ~0.3 s to import
+
+        self._dposv = dposv
         m = model.copy()  # the caller's model stays read-only (armature, gravity set here)
         m.gravity = pin.Motion(np.array([0.0, -G, 0.0]), np.zeros(3))
         self.model = m
@@ -249,7 +251,7 @@ class _Dynamic:
         M = pin.crba(m, d, q)
         U = self.U
         # crba fills the upper triangle, which is all the Cholesky solve reads
-        a[U] = dposv(M[self.UU], tau[U] - r[U], lower=0)[1]
+        a[U] = self._dposv(M[self.UU], tau[U] - r[U], lower=0)[1]
         return a
 
     def _add_external(self, q, v) -> None:

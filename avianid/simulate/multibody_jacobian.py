@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg.lapack import dposv
 
 
 def chain_root_model(model: pin.Model) -> pin.Model:
@@ -60,6 +59,9 @@ class MultibodyJacobian:
     the engine's set-up (armature, gains)."""
 
     def __init__(self, dyn, law):
+        from scipy.linalg.lapack import dposv  # here: scipy.linalg costs ~0.3 s to import
+
+        self._dposv = dposv
         m = dyn.model
         self.dyn = dyn
         self.derivatives = law.force_derivatives
@@ -170,9 +172,9 @@ class MultibodyJacobian:
         J = np.zeros((2 * nv, 2 * nv))
         if self.all_free:
             J[:nv, nv:] = self.identity
-            J[nv:] = dposv(M, B, lower=0)[1]  # M: its upper triangle
+            J[nv:] = self._dposv(M, B, lower=0)[1]  # M: its upper triangle
             return J
-        X = dposv(M[self.UU], B[self.U_free], lower=0)[1]
+        X = self._dposv(M[self.UU], B[self.U_free], lower=0)[1]
         n_u = self.n_u
         J[self.q_rows] = 1.0
         J[self.acc_q] = X[:, :n_u]

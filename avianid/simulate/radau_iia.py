@@ -27,7 +27,6 @@ import math
 from collections.abc import Callable
 
 import numpy as np
-from scipy.linalg.lapack import dgetrf, dgetrs
 
 SQ6 = math.sqrt(6.0)
 C = np.array([(4.0 - SQ6) / 10.0, (4.0 + SQ6) / 10.0, 1.0])
@@ -87,6 +86,9 @@ class RadauIIA:
                  rtol: float, atol: float, max_step: float, first_step: float, f0=None,
                  fun_end: Callable | None = None, locate: Callable | None = None,
                  event_width: float = 0.0):
+        from scipy.linalg.lapack import dgetrf, dgetrs  # here: scipy.linalg costs ~0.3 s to import
+
+        self._getrf, self._getrs = dgetrf, dgetrs
         self.fun, self.jac = fun, jac
         self.t = float(t0)
         self.t_old = None
@@ -133,15 +135,14 @@ class RadauIIA:
         J = self.J
         M = np.kron(-h * A, J)
         M[np.diag_indices(3 * n)] += 1.0
-        self.lu = dgetrf(M, overwrite_a=1)[:2]
+        self.lu = self._getrf(M, overwrite_a=1)[:2]
         R = -J
         R[np.diag_indices(n)] += GAMMA / h
-        self.lu_real = dgetrf(R, overwrite_a=1)[:2]
+        self.lu_real = self._getrf(R, overwrite_a=1)[:2]
         self.n_lu += 1
 
-    @staticmethod
-    def _solve(lu, b: np.ndarray) -> np.ndarray:
-        return dgetrs(lu[0], lu[1], b)[0]
+    def _solve(self, lu, b: np.ndarray) -> np.ndarray:
+        return self._getrs(lu[0], lu[1], b)[0]
 
     # -- one step -------------------------------------------------------------------------
 
@@ -361,11 +362,11 @@ class RadauIIAStageJacobians(RadauIIA):
         # block (i, j) of the Newton matrix: -h A_ij J_j
         M = (-h * A[:, None, :, None] * Js.transpose(1, 0, 2)[None]).reshape(3 * n, 3 * n)
         M[np.diag_indices(3 * n)] += 1.0
-        self.lu = dgetrf(M, overwrite_a=1)[:2]
+        self.lu = self._getrf(M, overwrite_a=1)[:2]
         self.J = Js[0]
         R = -self.J
         R[np.diag_indices(n)] += GAMMA / h
-        self.lu_real = dgetrf(R, overwrite_a=1)[:2]
+        self.lu_real = self._getrf(R, overwrite_a=1)[:2]
         self.n_lu += 1
         self.current_jac = True
         return F0
