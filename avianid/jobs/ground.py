@@ -12,6 +12,7 @@ the window exactly when the CoP lies between the loaded toes.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -22,8 +23,8 @@ from ..conventions import G
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from ..simulate import SimulationSettings, simulate
-from ..stability import StabilityWindows, stability_windows
-from .inputs import ModelOptions, as_dirs, check_motion, job_bird, job_model
+from .checked_motions import check_motion_once
+from .inputs import ModelOptions, as_dirs, job_bird, job_model
 
 MAX_STEPS = 5_000_000
 """Most integration steps (span / dt) one ground job may take (refused up front past it)."""
@@ -32,15 +33,19 @@ MAX_CHECK_SAMPLES = 100_000
 
 if TYPE_CHECKING:
     from ..simulate import SimulationResult
-
+    from ..stability import StabilityWindows
 
 
 def _nan_windows(n: int) -> StabilityWindows:
+    from ..stability import StabilityWindows
+
     return StabilityWindows(**{f.name: np.full(n, np.nan) for f in fields(StabilityWindows)})
 
 
 def simulation_windows(result: SimulationResult, indices=None) -> StabilityWindows:
     """Stability windows of a ground simulation at ``indices`` (default: every sample)."""
+    from ..stability import StabilityWindows, stability_windows
+
     idx = (np.arange(result.t.shape[0]) if indices is None
            else np.atleast_1d(np.asarray(indices, dtype=int)))
     out = _nan_windows(idx.size)
@@ -64,12 +69,16 @@ def simulation_windows(result: SimulationResult, indices=None) -> StabilityWindo
 
 @dataclass(frozen=True)
 class GroundResult:
-    """A ground trial's simulation and stability windows (per output sample)."""
+    """A ground trial's simulation and stability windows (per output sample; computed on
+    first use, :func:`simulation_windows`: a sweep's summary does not need them)."""
 
     bird: BirdModel
     simulation: SimulationResult
-    windows: StabilityWindows
     stiffness: str | float
+
+    @cached_property
+    def windows(self) -> StabilityWindows:
+        return simulation_windows(self.simulation)
 
     @property
     def summary(self) -> dict:
@@ -150,8 +159,7 @@ def run_ground(bird: BirdModel, motion, stiffness: str | float = "firm",
                              field="aero")
         kwargs["external_forces"] = lambda q, v: aero_external_forces(bird, q, v, aero)
     sim = simulate(bird.model, motion, stiffness, settings=settings, **kwargs)
-    return GroundResult(bird=bird, simulation=sim, windows=simulation_windows(sim),
-                        stiffness=stiffness)
+    return GroundResult(bird=bird, simulation=sim, stiffness=stiffness)
 
 
 # ---------------------------------------------------------------------------------------
@@ -227,9 +235,11 @@ class GroundOptions:
     species_dirs: tuple[str | Path, ...] = ()
 
     def __post_init__(self) -> None:
-        from .force_plate import check_force_plate_options
+        if (self.interpolation, self.force_plate, self.force_plate_offset_s) != (None,) * 3:
+            from .force_plate import check_force_plate_options  # none set: nothing to check
 
-        check_force_plate_options(self.interpolation, self.force_plate, self.force_plate_offset_s)
+            check_force_plate_options(self.interpolation, self.force_plate,
+                                      self.force_plate_offset_s)
         from ..dynamics.contact import STIFFNESS_PRESETS_N_PER_M
         from ..errors import UnknownNameError
         from ..simulate import INTEGRATOR_CHOICES
@@ -338,8 +348,7 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
     work_bound(span / options.dt_s, MAX_STEPS, "integration steps", "dt_s",
                f"use a coarser --dt or a kinematics file spanning less time (it spans {span:g} s)")
     n = int(min(span / options.dt_s, MAX_CHECK_SAMPLES)) + 1
-    check_motion(bird, motion.sample(np.linspace(motion.t_start, motion.t_end, n)),
-                 str(trial.path) if trial is not None else "motion")
+    check_motion_once(bird, motion, n, str(trial.path) if trial is not None else "motion")
     if opts.foot == "rigid" and (options.foot_stiffness is not None
                                  or options.foot_damping is not None):
         raise InputError("--foot-stiffness and --foot-damping (foot_stiffness, foot_damping) "

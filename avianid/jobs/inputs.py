@@ -28,7 +28,6 @@ from ..kinematics.trials import (
 )
 from ..model.bird import BirdModel, load_bird
 from ..model.morphology import Morphology, load_species
-from ..model.species_search import check_file_species, resolve_species_path
 from ..model.urdf import FOOT_MODELS, ModelVariant
 
 
@@ -120,6 +119,8 @@ def job_morphology(species: str | Path | Morphology | None, kinematics: str | Pa
     ``species_dirs``, TOML path, or a Morphology) checked against the kinematics file's
     ``species`` metadata, or (``species`` None) the species that metadata names.  Never a
     default: no match, a disagreement or an ambiguous name is an InputError naming the file."""
+    from ..model.species_search import check_file_species, resolve_species_path
+
     path = trial_path(kinematics)
     said = file_species(path)
     if isinstance(species, Morphology):

@@ -1,40 +1,28 @@
-"""Joint kinematics: trajectories, angle conventions, splines, landmarks, wing motion, files and trials."""
+"""Joint kinematics: trajectories, angle conventions, splines, landmarks, wing motion, files and trials.
 
-from .angles import (
-    ABSOLUTE_SEGMENTS,
-    DEFAULT_LIMITS,
-    absolute_to_relative,
-    anatomical_to_relative,
-    check_limits,
-    relative_to_absolute,
-    relative_to_anatomical,
-)
-from .csv_file import (
-    KinematicsFile,
-    KinematicsMetadata,
-    read_kinematics,
-    write_kinematics,
-)
-from .landmark_files import read_landmarks
-from .landmarks import (
-    LANDMARK_NAMES,
-    DigitisingWarning,
-    Landmarks,
-    landmarks_to_angles,
-    segment_lengths,
-)
-from .mot import read_mot, write_mot
-from .trajectory import JointMotion, Trajectory
-from .trials import (
-    Trial,
-    bundled_trials,
-    load_trial,
-)
-from .wing import (
-    WingKinematicsParams,
-    wing_motion,
-    wing_pose,
-)
+The names are re-exported lazily (as :mod:`avianid`'s): a name's module is imported on
+first use, so a sweep worker loads only the modules its cases run.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+# public name -> the module (relative to this package) that defines it
+_MODULES: dict[str, tuple[str, ...]] = {
+    ".angles": ("ABSOLUTE_SEGMENTS", "DEFAULT_LIMITS", "absolute_to_relative",
+        "anatomical_to_relative", "check_limits", "relative_to_absolute",
+        "relative_to_anatomical"),
+    ".csv_file": ("KinematicsFile", "KinematicsMetadata", "read_kinematics", "write_kinematics"),
+    ".landmark_files": ("read_landmarks",),
+    ".landmarks": ("LANDMARK_NAMES", "DigitisingWarning", "Landmarks", "landmarks_to_angles",
+        "segment_lengths"),
+    ".mot": ("read_mot", "write_mot"),
+    ".trajectory": ("JointMotion", "Trajectory"),
+    ".trials": ("Trial", "bundled_trials", "load_trial"),
+    ".wing": ("WingKinematicsParams", "wing_motion", "wing_pose"),
+}
+_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
 
 __all__ = [
     "ABSOLUTE_SEGMENTS",
@@ -65,3 +53,16 @@ __all__ = [
     "write_kinematics",
     "write_mot",
 ]
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -18,7 +18,6 @@ import numpy as np
 from ..conventions import LEG_JOINTS
 from ..errors import UnknownNameError
 from .trajectory import JointMotion
-from .wing import WingKinematicsParams, wing_motion
 
 SYNTHETIC = "synthetic"
 """Kinematics name by which sweeps and studies ask for the synthetic trial."""
@@ -59,6 +58,8 @@ def synthetic_motion(job: str = "perch") -> JointMotion:
         return (q0 + dq * 0.5 * (1 - np.cos(phase)),
                 np.where(moving, dq * 0.5 * w * np.sin(phase), 0.0),
                 np.where(moving, dq * 0.5 * w * w * np.cos(phase), 0.0))
+
+    from .wing import WingKinematicsParams, wing_motion  # only the synthetic trial needs it
 
     leg = JointMotion.analytic(legs, LEG_JOINTS, 0.0, span_s)
     wings = wing_motion(WingKinematicsParams(upstroke_period_s=0.1,

@@ -163,6 +163,24 @@ class JointMotion:
     def n_joints(self) -> int:
         return len(self.joint_names)
 
+    def content_key(self) -> bytes | None:
+        """A digest of everything :meth:`evaluate` computes from (names, units, span, end
+        holding and every piecewise polynomial's breakpoints and coefficients, bit for bit),
+        for caches of work done on a motion; None when a part is an analytic function,
+        whose values a digest cannot see."""
+        import hashlib
+
+        h = hashlib.blake2b(digest_size=20)
+        h.update(repr((self.joint_names, self.units, self.t_start, self.t_end, self.hold_ends,
+                       [s.indices(self.n_joints) for s in self._slices])).encode())
+        for block in self._blocks:
+            if not isinstance(block, _PolyBlock):
+                return None
+            h.update(repr((block.k, block.n_joints, block.x.shape, block.g.shape)).encode())
+            h.update(np.ascontiguousarray(block.x).tobytes())
+            h.update(np.ascontiguousarray(block.g).tobytes())
+        return h.digest()
+
     # -- constructors --------------------------------------------------------------------
 
     @classmethod

@@ -1,37 +1,23 @@
-"""Bird models: morphology (species TOML), URDF generation and the Pinocchio models built from them."""
+"""Bird models: morphology (species TOML), URDF generation and the Pinocchio models built from them.
 
-from .bird import (
-    BirdModel,
-    build_model,
-    load_bird,
-    load_urdf,
-)
-from .morphology import (
-    available_species,
-    load_species,
-    morphology_from_toml,
-)
-from .toy_jumper import (
-    TOY_JOINTS,
-    ToyJumper,
-    ToyJumperMotion,
-    analytic_cop_x,
-    analytic_tipping_time,
-    figure_6_motion,
-    toy_jumper_urdf,
-    toy_jumper_urdf_string,
-)
-from .urdf import (
-    ARTICULATED_FOOT_CONTACTS,
-    COMMITTED_VARIANTS,
-    FOOT_JOINTS,
-    FRAME_MID_TOE,
-    IP_JOINT_FRACTION,
-    URDF_DIR,
-    ModelVariant,
-    urdf_path,
-    urdf_string,
-)
+The names are re-exported lazily (as :mod:`avianid`'s): a name's module is imported on
+first use, so a sweep worker loads only the modules its cases run.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+# public name -> the module (relative to this package) that defines it
+_MODULES: dict[str, tuple[str, ...]] = {
+    ".bird": ("BirdModel", "build_model", "load_bird", "load_urdf"),
+    ".morphology": ("available_species", "load_species", "morphology_from_toml"),
+    ".toy_jumper": ("TOY_JOINTS", "ToyJumper", "ToyJumperMotion", "analytic_cop_x",
+        "analytic_tipping_time", "figure_6_motion", "toy_jumper_urdf", "toy_jumper_urdf_string"),
+    ".urdf": ("ARTICULATED_FOOT_CONTACTS", "COMMITTED_VARIANTS", "FOOT_JOINTS", "FRAME_MID_TOE",
+        "IP_JOINT_FRACTION", "URDF_DIR", "ModelVariant", "urdf_path", "urdf_string"),
+}
+_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
 
 __all__ = [
     "analytic_cop_x",
@@ -59,3 +45,16 @@ __all__ = [
     "urdf_path",
     "urdf_string",
 ]
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

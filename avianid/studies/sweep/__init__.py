@@ -2,43 +2,35 @@
 
 parameters: the table of sweepable keys.  spec: TOML specs, cases and their ids.  cases: one
 case through the job layer.  files: case records, the lock and the tables of an output
-directory.  runner: the back ends and resume.  throughput: the benchmark sweep.  cli: the
+directory.  memo: the species and trials a process's cases share.  runner: the back ends
+and resume.  worker: what a pool worker runs.  throughput: the benchmark sweep.  cli: the
 ``avianid sweep`` command.
+
+The names are re-exported lazily (as :mod:`avianid`'s), so a pool worker, which imports
+this package to reach :mod:`.cases`, does not load the spec reader, the tables or the CLI.
 """
 
-from ..._paths import KINEMATICS_DIR, SWEEPS_DIR
-from ...kinematics.synthetic import SYNTHETIC, SYNTHETIC_TOE_OFF_S, synthetic_motion
-from .cases import (
-    CASE_FORMAT,
-    JOBS,
-    ground_case_result,
-    ground_options,
-    perch_case_result,
-    run_case,
-    run_ground_case,
-    run_perch_case,
-)
-from .cli import add_arguments, main, main_sweep, parameters_text, run_from_args
-from .files import build_table, read_case, write_table
-from .parameters import (
-    JOB_NAMES,
-    PARAMETERS,
-    Parameter,
-    available_kinematics,
-    job_parameters,
-)
-from .parameters import _resolve_hook as _resolve_hook  # the modulation tests check the hooks resolve
-from .runner import SweepReport, default_out_dir, run_sweep
-from .spec import (
-    SweepCase,
-    SweepSpec,
-    bundled_specs,
-    canonical_json,
-    case_id,
-    load_spec,
-    spec_from_dict,
-)
-from .throughput import bench_spec, bench_sweep
+from __future__ import annotations
+
+import importlib
+
+# public name -> the module (relative to this package) that defines it
+_MODULES: dict[str, tuple[str, ...]] = {
+    "..._paths": ("KINEMATICS_DIR", "SWEEPS_DIR"),
+    "...kinematics.synthetic": ("SYNTHETIC", "SYNTHETIC_TOE_OFF_S", "synthetic_motion"),
+    ".cases": ("CASE_FORMAT", "JOBS", "ground_case_result", "ground_options",
+               "perch_case_result", "run_case", "run_ground_case", "run_perch_case"),
+    ".cli": ("add_arguments", "main", "main_sweep", "parameters_text", "run_from_args"),
+    ".files": ("build_table", "read_case", "write_table"),
+    # _resolve_hook: the modulation tests check the hooks resolve
+    ".parameters": ("JOB_NAMES", "PARAMETERS", "Parameter", "available_kinematics",
+                    "job_parameters", "_resolve_hook"),
+    ".runner": ("SweepReport", "default_out_dir", "run_sweep"),
+    ".spec": ("SweepCase", "SweepSpec", "bundled_specs", "canonical_json", "case_id",
+              "load_spec", "spec_from_dict"),
+    ".throughput": ("bench_spec", "bench_sweep"),
+}
+_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
 
 __all__ = [
     "add_arguments",
@@ -80,3 +72,16 @@ __all__ = [
     "synthetic_motion",
     "write_table",
 ]
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

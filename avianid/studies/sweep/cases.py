@@ -45,13 +45,9 @@ def _model_options(params: Mapping[str, Any]):
 def _morphology(params: Mapping[str, Any]):
     """The species, scaled by geometric_scale s (lengths x s) and mass_scale k (masses
     x k s^3)."""
-    from ...model.morphology import load_species
+    from .memo import species_morphology
 
-    morph = load_species(params["species"])
-    s, k = params["geometric_scale"], params["mass_scale"]
-    if s != 1.0 or k != 1.0:
-        morph = morph.scaled(length=s, mass=k * s**3)
-    return morph
+    return species_morphology(params["species"], params["geometric_scale"], params["mass_scale"])
 
 
 def _bird(params: Mapping[str, Any]):
@@ -63,14 +59,13 @@ def _bird(params: Mapping[str, Any]):
 def _motion(job: str, params: Mapping[str, Any], bird):
     """(JointMotion, toe-off time [s] of the trial or None) of the case's kinematics, read
     with the model's joint limits, with the kinematic modulations applied."""
-    from ...jobs.inputs import job_trial
+    from .memo import trial_motion
 
     if params["kinematics"] == SYNTHETIC:
         motion, toe_off = synthetic_motion(job), SYNTHETIC_TOE_OFF_S
     else:
-        trial = job_trial(job, kinematics_file(params["kinematics"]), bird,
-                          wings=params["wings"], cutoff_hz=params["cutoff_hz"])
-        motion, toe_off = trial.motion, trial.toe_off_time_s
+        motion, toe_off = trial_motion(job, kinematics_file(params["kinematics"]), bird,
+                                       wings=params["wings"], cutoff_hz=params["cutoff_hz"])
     for name in ("tmt_rate_scale", "tmt_drop_scale"):
         if params[name] != PARAMETERS[name].default:
             motion = _resolve_hook(PARAMETERS[name].requires)(motion, params[name])

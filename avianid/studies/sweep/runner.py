@@ -27,6 +27,7 @@ from ...errors import InputError
 from .cases import run_case
 from .files import _atomic_write, _locked, read_case, write_table
 from .spec import SweepCase, SweepSpec
+from .worker import exit_with_parent
 
 
 @dataclass(frozen=True)
@@ -104,19 +105,6 @@ def _run_serial(job, todo, sink):
         sink(case, run_case(job, case.params, case.case_id))
 
 
-def _exit_with_parent(parent_pid: int) -> None:
-    """Pool worker initializer: leave when the driving process dies (a SIGKILL gives it no
-    chance to shut the pool down, and an idle worker would wait on its queue forever)."""
-    import threading
-
-    def watch():
-        while os.getppid() == parent_pid:
-            time.sleep(0.5)
-        os._exit(0)
-
-    threading.Thread(target=watch, name="avianid-parent-watch", daemon=True).start()
-
-
 def _run_pool(job, todo, sink, workers: int, problems: list):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -126,8 +114,9 @@ def _run_pool(job, todo, sink, workers: int, problems: list):
     # a fork would copy in a locked state.
     ctx = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                               initializer=_exit_with_parent, initargs=(os.getpid(),))
+                               initializer=exit_with_parent, initargs=(os.getpid(),))
     broken = 0
+    finished = False
     try:
         futures = {pool.submit(run_case, job, c.params, c.case_id): c for c in todo}
         for fut in as_completed(futures):
@@ -140,8 +129,11 @@ def _run_pool(job, todo, sink, workers: int, problems: list):
                 problems.append(f"case {futures[fut].index + 1}: {type(err).__name__}: {err}")
                 continue
             sink(futures[fut], rec)
+        finished = True
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        # every result is in: the workers' exit (an interpreter's teardown, about a tenth
+        # of a second) goes on while the tables are written (the pool's thread joins them)
+        pool.shutdown(wait=not finished, cancel_futures=True)
     if broken:
         problems.append(
             f"{broken} case(s) not run: a worker process died (killed, out of memory, or it "
