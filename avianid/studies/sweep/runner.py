@@ -105,7 +105,9 @@ def _run_serial(job, todo, sink):
         sink(case, run_case(job, case.params, case.case_id))
 
 
-def _run_pool(job, todo, sink, workers: int, problems: list):
+def _run_pool(job, todo, sink, workers: int, problems: list, while_starting=None):
+    """Run ``todo`` on a pool of ``workers`` spawned processes; ``while_starting()`` runs
+    once the cases are submitted, while the workers start (they import for a while)."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
@@ -119,6 +121,8 @@ def _run_pool(job, todo, sink, workers: int, problems: list):
     finished = False
     try:
         futures = {pool.submit(run_case, job, c.params, c.case_id): c for c in todo}
+        if while_starting is not None:
+            while_starting()
         for fut in as_completed(futures):
             try:
                 rec = fut.result()
@@ -194,13 +198,21 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
     with _locked(out):
         for stale in cases_dir.glob(".*.tmp"):  # left by a killed run; we hold the lock
             stale.unlink(missing_ok=True)
-        _atomic_write(out / "spec.json", json.dumps(
-            {"job": spec.job, "description": spec.description, "source": spec.source,
-             "swept": list(spec.swept),
-             "cases": [{"case": c.index + 1, "case_id": c.case_id, "label": c.label,
-                        "params": c.params, "input_files": c.input_files}
-                       for c in spec.cases]},
-            indent=1, allow_nan=False) + "\n")
+        spec_written = False
+
+        def write_spec() -> None:  # before any case record; a pool writes it as it starts
+            nonlocal spec_written
+            if spec_written:
+                return
+            spec_written = True
+            _atomic_write(out / "spec.json", json.dumps(
+                {"job": spec.job, "description": spec.description, "source": spec.source,
+                 "swept": list(spec.swept),
+                 "cases": [{"case": c.index + 1, "case_id": c.case_id, "label": c.label,
+                            "params": c.params, "input_files": c.input_files}
+                           for c in spec.cases]},
+                indent=1, allow_nan=False) + "\n")
+
         todo, skipped = [], 0
         for c in spec.cases:
             rec = read_case(out, c.case_id)
@@ -225,18 +237,24 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
         n_workers: int | None = None
         if not todo:
             backend = "none"
+            write_spec()
         elif scheduler:
             backend = f"dask {scheduler}"
+            write_spec()
             n_workers = _run_dask(spec.job, todo, sink, scheduler, problems)
         else:
             n = (os.cpu_count() or 1) if workers is None else workers
             n = min(n, len(todo))
             if n == 0:
                 backend, n_workers = "serial", 1
+                write_spec()
                 _run_serial(spec.job, todo, sink)
             else:
                 backend, n_workers = f"{n} local process{'es' if n > 1 else ''}", n
-                _run_pool(spec.job, todo, sink, n, problems)
+                try:
+                    _run_pool(spec.job, todo, sink, n, problems, while_starting=write_spec)
+                finally:
+                    write_spec()
         write_table(spec, out)
         records = [read_case(out, c.case_id) for c in spec.cases]
     failed = sum(1 for r in records if r is not None and r["status"] == "error")
