@@ -110,6 +110,8 @@ class Trial:
 
 
 def _wing_params(extras: dict[str, str], source: str):
+    if not any(key.startswith("x_wing_") for key in extras):
+        return None
     from .wing import WingKinematicsParams
 
     fields = {f.name for f in dataclasses.fields(WingKinematicsParams)}

@@ -9,7 +9,9 @@ steps by ``sample_step_s``), so it runs the perch job's own parts: the job's mod
 :func:`avianid.jobs.perch.run_perch`.
 
 Workers receive only the plain parameter dict (Pinocchio objects are not picklable), so
-every case builds its model itself.
+every case builds its model itself; the species and the trial it reads come from the
+process's memo (:mod:`.memo`: read once, handed out as copies), and the ground job's motion
+check from :mod:`avianid.jobs.checked_motions` (checked once per leg geometry).
 """
 
 from __future__ import annotations
