@@ -14,6 +14,7 @@ Everything here works in SI units (s, rad, m) on numpy arrays; files are read an
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -168,13 +169,11 @@ class JointMotion:
         holding and every piecewise polynomial's breakpoints and coefficients, bit for bit),
         for caches of work done on a motion; None when a part is an analytic function,
         whose values a digest cannot see."""
-        import hashlib
-
         h = hashlib.blake2b(digest_size=20)
         h.update(repr((self.joint_names, self.units, self.t_start, self.t_end, self.hold_ends,
                        [s.indices(self.n_joints) for s in self._slices])).encode())
         for block in self._blocks:
-            if not isinstance(block, _PolyBlock):
+            if type(block) is not _PolyBlock:  # a subclass may evaluate otherwise
                 return None
             h.update(repr((block.k, block.n_joints, block.x.shape, block.g.shape)).encode())
             h.update(np.ascontiguousarray(block.x).tobytes())
