@@ -27,6 +27,7 @@ from ...errors import InputError
 from .cases import run_case
 from .files import _atomic_write, _locked, read_case, write_table
 from .spec import SweepCase, SweepSpec
+from .worker import exit_with_parent
 
 
 @dataclass(frozen=True)
@@ -104,20 +105,9 @@ def _run_serial(job, todo, sink):
         sink(case, run_case(job, case.params, case.case_id))
 
 
-def _exit_with_parent(parent_pid: int) -> None:
-    """Pool worker initializer: leave when the driving process dies (a SIGKILL gives it no
-    chance to shut the pool down, and an idle worker would wait on its queue forever)."""
-    import threading
-
-    def watch():
-        while os.getppid() == parent_pid:
-            time.sleep(0.5)
-        os._exit(0)
-
-    threading.Thread(target=watch, name="avianid-parent-watch", daemon=True).start()
-
-
-def _run_pool(job, todo, sink, workers: int, problems: list):
+def _run_pool(job, todo, sink, workers: int, problems: list, while_starting=None):
+    """Run ``todo`` on a pool of ``workers`` spawned processes; ``while_starting()`` runs
+    once the cases are submitted, while the workers start (they import for a while)."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
@@ -126,10 +116,13 @@ def _run_pool(job, todo, sink, workers: int, problems: list):
     # a fork would copy in a locked state.
     ctx = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                               initializer=_exit_with_parent, initargs=(os.getpid(),))
+                               initializer=exit_with_parent, initargs=(os.getpid(),))
     broken = 0
+    finished = False
     try:
         futures = {pool.submit(run_case, job, c.params, c.case_id): c for c in todo}
+        if while_starting is not None:
+            while_starting()
         for fut in as_completed(futures):
             try:
                 rec = fut.result()
@@ -140,8 +133,11 @@ def _run_pool(job, todo, sink, workers: int, problems: list):
                 problems.append(f"case {futures[fut].index + 1}: {type(err).__name__}: {err}")
                 continue
             sink(futures[fut], rec)
+        finished = True
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        # every result is in: the workers' exit (an interpreter's teardown, about a tenth
+        # of a second) goes on while the tables are written (the pool's thread joins them)
+        pool.shutdown(wait=not finished, cancel_futures=True)
     if broken:
         problems.append(
             f"{broken} case(s) not run: a worker process died (killed, out of memory, or it "
@@ -202,13 +198,21 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
     with _locked(out):
         for stale in cases_dir.glob(".*.tmp"):  # left by a killed run; we hold the lock
             stale.unlink(missing_ok=True)
-        _atomic_write(out / "spec.json", json.dumps(
-            {"job": spec.job, "description": spec.description, "source": spec.source,
-             "swept": list(spec.swept),
-             "cases": [{"case": c.index + 1, "case_id": c.case_id, "label": c.label,
-                        "params": c.params, "input_files": c.input_files}
-                       for c in spec.cases]},
-            indent=1, allow_nan=False) + "\n")
+        spec_written = False
+
+        def write_spec() -> None:  # before any case record; a pool writes it as it starts
+            nonlocal spec_written
+            if spec_written:
+                return
+            spec_written = True
+            _atomic_write(out / "spec.json", json.dumps(
+                {"job": spec.job, "description": spec.description, "source": spec.source,
+                 "swept": list(spec.swept),
+                 "cases": [{"case": c.index + 1, "case_id": c.case_id, "label": c.label,
+                            "params": c.params, "input_files": c.input_files}
+                           for c in spec.cases]},
+                indent=1, allow_nan=False) + "\n")
+
         todo, skipped = [], 0
         for c in spec.cases:
             rec = read_case(out, c.case_id)
@@ -233,18 +237,24 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
         n_workers: int | None = None
         if not todo:
             backend = "none"
+            write_spec()
         elif scheduler:
             backend = f"dask {scheduler}"
+            write_spec()
             n_workers = _run_dask(spec.job, todo, sink, scheduler, problems)
         else:
             n = (os.cpu_count() or 1) if workers is None else workers
             n = min(n, len(todo))
             if n == 0:
                 backend, n_workers = "serial", 1
+                write_spec()
                 _run_serial(spec.job, todo, sink)
             else:
                 backend, n_workers = f"{n} local process{'es' if n > 1 else ''}", n
-                _run_pool(spec.job, todo, sink, n, problems)
+                try:
+                    _run_pool(spec.job, todo, sink, n, problems, while_starting=write_spec)
+                finally:
+                    write_spec()
         write_table(spec, out)
         records = [read_case(out, c.case_id) for c in spec.cases]
     failed = sum(1 for r in records if r is not None and r["status"] == "error")
