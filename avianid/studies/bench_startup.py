@@ -13,6 +13,9 @@ falls on all of them alike) and reported as medians of the wall time [s]:
 Each is a new process with this interpreter (``sys.executable``) and environment.  The
 perch command runs once first, untimed, so the URDF cache
 (:mod:`avianid.model.urdf_cache`) holds the dove's model as it does after any first run.
+``bytecode_cache``: False where the environment forbids writing ``__pycache__``
+(``PYTHONDONTWRITEBYTECODE``), so that every process compiles the toolkit's modules
+from source (measured here: ~0.2 s of a sweep worker's start).
 """
 
 from __future__ import annotations
@@ -47,4 +50,4 @@ def bench_startup(runs: int = 7) -> dict:
     med = {k: statistics.median(v) for k, v in times.items()}
     return {**med,
             "perch_over_pinocchio_import": med["perch_cli_wall_s"] / med["python_pinocchio_import_s"],
-            "runs": runs, "times_s": times}
+            "runs": runs, "times_s": times, "bytecode_cache": not sys.flags.dont_write_bytecode}
