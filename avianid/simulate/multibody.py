@@ -239,7 +239,8 @@ class _Dynamic:
             q[self.P_v] = qr[self.P_r]
             v[self.P_v] = vr[self.P_r]
         tau = self.torques(q, v, qr, vr, ar)
-        pin.forwardKinematics(m, d, q, v)
+        if self.loads.needs_forward_kinematics(self.external_forces is None):
+            pin.forwardKinematics(m, d, q, v)
         self._contact_loads(q, v, forces, aux, tau)
         if self.external_forces is not None:
             self._add_external(q, v)

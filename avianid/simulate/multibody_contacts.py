@@ -10,6 +10,8 @@ the root go to their joints as external forces (``fext``) for ABA / RNEA.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -35,26 +37,41 @@ class ContactLoads:
         self.path_joints = sorted({j for path in self.planar_paths or [] for _, j in path})
         self.contact_tau = np.zeros(model.nv)
         """The generalised forces of the points off the root, from the last call (planar)."""
+        self.kinematics = PlanarPoints(model, contacts) if self.planar_paths is not None else None
+        if self.kinematics is not None and not self.kinematics.ok:
+            self.kinematics = None
+
+    def needs_forward_kinematics(self, planar: bool = True) -> bool:
+        """Whether a call with this ``planar`` reads Pinocchio's kinematics (data)."""
+        return not (planar and self.kinematics is not None)
 
     def __call__(self, model, data, q, v, forces, aux, tau, fext, planar: bool = True) -> None:
-        """Add the loads at (q, v) (after forward kinematics on ``data``) to tau (nv,) and,
-        off a planar chain or with ``planar`` False, to fext; append (px, py, vt, f_t, f_n)
-        per point to aux."""
+        """Add the loads at (q, v) to tau (nv,) and, off a planar chain or with ``planar``
+        False, to fext; append (px, py, vt, f_t, f_n) per point to aux.  ``data`` must hold
+        the forward kinematics at (q, v) where :meth:`needs_forward_kinematics`."""
         lwa = pin.LOCAL_WORLD_ALIGNED
         acc = {}
+        fast = planar and self.kinematics is not None
         planar = planar and self.planar_paths is not None
         oMi = data.oMi
         tc = None
-        if planar and self.path_joints:
+        if fast:
+            points, origin = self.kinematics(q, v)
+            if self.path_joints:
+                tc = [0.0] * self.nv
+        elif planar and self.path_joints:
             # the origins of the joints on the paths (all points share them), as floats
             origin = {j: oMi[j].translation[:2].tolist() for j in self.path_joints}
             tc = [0.0] * self.nv
         q0, q1 = float(q[0]), float(q[1])
         rx = ry = rz = 0.0  # the root's generalised forces from the points on it
         for i, (fid, jid, on_root) in enumerate(self.contacts):
-            # updateFramePlacement returns the placement it wrote: indexing oMf costs more
-            px, py = pin.updateFramePlacement(model, data, fid).translation[:2].tolist()
-            vx, vy = pin.getFrameVelocity(model, data, fid, lwa).linear[:2].tolist()
+            if fast:
+                px, py, vx, vy = points[i]
+            else:
+                # updateFramePlacement returns the placement it wrote: indexing oMf costs more
+                px, py = pin.updateFramePlacement(model, data, fid).translation[:2].tolist()
+                vx, vy = pin.getFrameVelocity(model, data, fid, lwa).linear[:2].tolist()
             ft, fn = forces(-py, -vy, vx)
             aux.append((px, py, vx, ft, fn))
             if on_root:
@@ -85,3 +102,88 @@ class ContactLoads:
             fx, fy, mz = acc[jid]
             world = pin.Force(np.array([fx, fy, 0.0]), np.array([0.0, 0.0, mz]))
             fext[jid] = oMi[jid].actInv(world)
+
+
+class PlanarPoints:
+    """Positions and velocities of the contact points, and the origins of the joints on their
+    paths, in floats from (q, v) alone, for a planar chain: the root's world x, y and
+    rotation theta, then revolute z joints whose placements rotate about z only.
+
+    World angle and origin of joint j: Theta_j = Theta_parent + phi_j + q_j and
+    o_j = o_parent + R(Theta_parent) t_j (phi_j, t_j: its placement); angular rate
+    w_j = w_parent + v_j; a point r in joint j's frame is at p = o_j + R(Theta_j) r and moves
+    at v_p = v_o_j + w_j z x (p - o_j).  ``ok`` is False (use Pinocchio's kinematics) where
+    the model is not such a chain or the closed forms disagree with Pinocchio at a test
+    configuration.
+    """
+
+    def __init__(self, model: pin.Model, contacts: list):
+        self.ok = False
+        if model.njoints < 2 or model.joints[1].shortname() != "JointModelComposite":
+            return
+        root = model.joints[1].extract()
+        if [j.shortname() for j in root.joints] != ["JointModelPX", "JointModelPY", "JointModelRZ"]:
+            return
+        if not np.allclose(model.jointPlacements[1].homogeneous, np.eye(4), rtol=0, atol=0):
+            return
+        needed = set()
+        for _, jid, _ in contacts:
+            j = jid
+            while j > 1:
+                if model.joints[j].shortname() != "JointModelRZ":
+                    return
+                needed.add(j)
+                j = int(model.parents[j])
+        self.joints = []  # (joint, parent, phi, tx, ty, q index, v index), parents first
+        for j in sorted(needed):
+            M = model.jointPlacements[j]
+            R = M.rotation
+            if abs(R[2, 2] - 1.0) > 1e-12:
+                return
+            self.joints.append((j, int(model.parents[j]), float(np.arctan2(R[1, 0], R[0, 0])),
+                                float(M.translation[0]), float(M.translation[1]),
+                                int(model.joints[j].idx_q), int(model.joints[j].idx_v)))
+        self.points = [(jid, float(model.frames[fid].placement.translation[0]),
+                        float(model.frames[fid].placement.translation[1])) for fid, jid, _ in contacts]
+        self.ok = self._agrees_with_pinocchio(model, contacts)
+
+    def __call__(self, q: np.ndarray, v: np.ndarray):
+        """([(px, py, vx, vy)] per point [m, m/s], {joint: (ox, oy)} of the path joints)."""
+        cos, sin = math.cos, math.sin
+        qq, vv = q.tolist(), v.tolist()
+        x, y, th = qq[0], qq[1], qq[2]
+        frame = {1: (x, y, th, vv[0], vv[1], vv[2])}  # joint: origin, angle, origin velocity, rate
+        origins = {}
+        for j, parent, phi, tx, ty, iq, iv in self.joints:
+            ox, oy, a, vx, vy, w = frame[parent]
+            c, s = cos(a), sin(a)
+            dx, dy = c * tx - s * ty, s * tx + c * ty
+            frame[j] = (ox + dx, oy + dy, a + phi + qq[iq], vx - w * dy, vy + w * dx, w + vv[iv])
+            origins[j] = (ox + dx, oy + dy)
+        out = []
+        for jid, rx, ry in self.points:
+            ox, oy, a, vx, vy, w = frame[jid]
+            c, s = cos(a), sin(a)
+            dx, dy = c * rx - s * ry, s * rx + c * ry
+            out.append((ox + dx, oy + dy, vx - w * dy, vy + w * dx))
+        return out, origins
+
+    def _agrees_with_pinocchio(self, model, contacts) -> bool:
+        data = model.createData()
+        rng = np.random.default_rng(0)
+        lwa = pin.LOCAL_WORLD_ALIGNED
+        for _ in range(3):
+            q = rng.uniform(-1.0, 1.0, model.nq)
+            v = rng.uniform(-1.0, 1.0, model.nv)
+            pin.forwardKinematics(model, data, q, v)
+            points, origins = self(q, v)
+            for (fid, _, _), (px, py, vx, vy) in zip(contacts, points, strict=True):
+                p = pin.updateFramePlacement(model, data, fid).translation
+                u = pin.getFrameVelocity(model, data, fid, lwa).linear
+                if max(abs(px - p[0]), abs(py - p[1]), abs(vx - u[0]), abs(vy - u[1])) > 1e-12:
+                    return False
+            for j, (ox, oy) in origins.items():
+                o = data.oMi[j].translation
+                if max(abs(ox - o[0]), abs(oy - o[1])) > 1e-12:
+                    return False
+        return True

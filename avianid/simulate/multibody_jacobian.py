@@ -71,15 +71,22 @@ class MultibodyJacobian:
         nv = dyn.nv
         self.nv = nv
         # per contact point: its frame and the rotations on its path (velocity indices and
-        # joint ids, root first)
-        self.points = []
+        # joint ids, root first); S: the coordinates a point's Jacobian can touch (x, y and
+        # the rotations on the paths), where the contact terms live
+        paths = []
         for fid, jid, _ in dyn.contacts:
             chain = []
             j = jid
             while j > 1:
                 chain.append((int(m.joints[j].idx_v), j))
                 j = int(m.parents[j])
-            self.points.append((fid, [(2, 1)] + chain[::-1]))
+            paths.append((fid, [(2, 1)] + chain[::-1]))
+        S = sorted({0, 1} | {vi for _, path in paths for vi, _ in path})
+        col = {c: i for i, c in enumerate(S)}
+        self.n_s = len(S)
+        self.SS = np.ix_(S, S)
+        # (frame, [(column in S, velocity index, joint)])
+        self.points = [(fid, [(col[vi], vi, j) for vi, j in path]) for fid, path in paths]
         U = np.asarray(dyn.U, dtype=int)
         self.U = U
         self.n_u = len(U)
@@ -101,12 +108,17 @@ class MultibodyJacobian:
             self.dV0[dyn.F_v, dyn.F_v] = -dyn.F_c
 
     def __call__(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """d(v, a)/d(q, v) (2 nv, 2 nv) at the state (q, v) whose accelerations are a, the
-        engine's data holding the placements at q (after its evaluate(q, v, ...))."""
+        """d(v, a)/d(q, v) (2 nv, 2 nv) at the state (q, v) whose accelerations are a (after
+        the engine's evaluate(q, v, ...), whose data then hold the placements at q unless its
+        contact loads take them from the planar closed forms)."""
         dyn = self.dyn
         nv = self.nv
         m, d = dyn.model, dyn.data
-        oMi = d.oMi
+        kinematics = dyn.loads.kinematics
+        if kinematics is not None:
+            points, origins = kinematics(q, v)
+        else:
+            oMi = d.oMi
         dtq, dtv, M = pin.computeRNEADerivatives(self.chain, self.data, q, v, a)
         B = np.empty((nv, 2 * nv))  # [d/dq | d/dv] of the generalised force balance
         dQ, dV = B[:, :nv], B[:, nv:]
@@ -117,22 +129,28 @@ class MultibodyJacobian:
         # H (nv x nv), on floats; then d tau_c/dq = H + J^T (df/dp J + df/dv dv/dq) and
         # d tau_c/dv = J^T df/dv J over all points at once
         jxs, jys, dxs, dys, slopes = [], [], [], [], []
-        H = [[0.0] * nv for _ in range(nv)]
+        n_s = self.n_s
+        H = [[0.0] * n_s for _ in range(n_s)]
         vv = v.tolist()
-        for fid, path in self.points:
-            px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
+        for i, (fid, path) in enumerate(self.points):
+            if kinematics is not None:
+                px, py = points[i][0], points[i][1]
+            else:
+                px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
             rx, ry, cols, w = [], [], [], []
-            for vi, j in path:
+            for c, vi, j in path:
                 if j == 1:
                     ox, oy = float(q[0]), float(q[1])
+                elif kinematics is not None:
+                    ox, oy = origins[j]
                 else:
                     ox, oy = oMi[j].translation[:2].tolist()
                 rx.append(px - ox)
                 ry.append(py - oy)
-                cols.append(vi)
+                cols.append(c)
                 w.append(vv[vi])
-            jx = [0.0] * nv
-            jy = [0.0] * nv
+            jx = [0.0] * n_s
+            jy = [0.0] * n_s
             jx[0] = jy[1] = 1.0
             vx, vy = vv[0], vv[1]
             for c, ax, ay, wi in zip(cols, rx, ry, w, strict=True):
@@ -145,8 +163,8 @@ class MultibodyJacobian:
             ft, fn = law_f(pen, rate, vx)
             # dv_p/dq_m = -sum_r w_r (p - o_later(r, m)); H[r, m] = -f . (p - o_later(r, m))
             k = len(cols)
-            dx = [0.0] * nv
-            dy = [0.0] * nv
+            dx = [0.0] * n_s
+            dy = [0.0] * n_s
             for b in range(k):
                 sx = sy = 0.0
                 for a_ in range(k):
@@ -161,14 +179,15 @@ class MultibodyJacobian:
             dxs.append(dx)
             dys.append(dy)
             slopes.append(d_law)
-        Jx, Jy, Dx, Dy = np.array(jxs), np.array(jys), np.array(dxs), np.array(dys)  # (points, nv)
+        Jx, Jy, Dx, Dy = np.array(jxs), np.array(jys), np.array(dxs), np.array(dys)  # (points, S)
         # columns: df_t/d(pen, rate, vt), df_n/d(...); pen = -py, rate = -vy, vt = vx
         g = np.array(slopes)
         t_pen, t_rate, t_vt, n_pen, n_rate, n_vt = (g[:, i:i + 1] for i in range(6))
         Kt = -t_pen * Jy + t_vt * Dx - t_rate * Dy  # d f_t/dq
         Kn = -n_pen * Jy + n_vt * Dx - n_rate * Dy  # d f_n/dq
-        dQ += np.array(H) + Jx.T @ Kt + Jy.T @ Kn
-        dV += Jx.T @ (t_vt * Jx - t_rate * Jy) + Jy.T @ (n_vt * Jx - n_rate * Jy)
+        SS = self.SS
+        dQ[SS] += np.array(H) + Jx.T @ Kt + Jy.T @ Kn
+        dV[SS] += Jx.T @ (t_vt * Jx - t_rate * Jy) + Jy.T @ (n_vt * Jx - n_rate * Jy)
         J = np.zeros((2 * nv, 2 * nv))
         if self.all_free:
             J[:nv, nv:] = self.identity

@@ -10,8 +10,9 @@
   on the dove trial and ``import pinocchio, numpy``, each in fresh interpreters (medians).
 * Dynamic runs (joint actuation, articulated foot): the same trial with PD joints
   (K_p = 1e4 N m/rad), series-elastic joints (10 m g L_max per rad) and the articulated
-  foot, on the implicit Radau integrator: wall time, evaluations and the take-off change
-  from the kinematic run.
+  foot, on the implicit Radau integrator: wall time (best of the repeats, as for RK4: the
+  first run in a process also pays for importing scipy's solvers, a start-up cost),
+  evaluations and the take-off change from the kinematic run.
 
 The machine is shared and noisy: compare ratios within one run, not absolute numbers
 across runs.  Each timing is the best of ``repeats`` runs.
@@ -69,7 +70,7 @@ def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dic
     }
 
 
-def bench_dynamic(repeats: int = 1, trial: str = DEFAULT_TRIALS["ground"]) -> dict:
+def bench_dynamic(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dict:
     from ..conventions import G
     from ..dynamics.actuation import Actuation
     from ..jobs.ground import simulation_options
@@ -152,7 +153,7 @@ def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
         out["sweep_cases_per_s_per_worker"] = next(
             r["cases_per_s_per_worker"] for r in sw["runs"] if r["workers"] == 1)
     if dynamic:
-        out["dynamic"] = bench_dynamic()
+        out["dynamic"] = bench_dynamic(repeats)
         out.update({k: out["dynamic"][name]["wall_s"] for k, name in _DYNAMIC_FIELDS.items()})
     out["note"] = ("best of repeated runs on a shared machine; compare ratios within one run")
     return out
