@@ -84,3 +84,69 @@ def test_report_json_equals_the_stored_baseline(reproduced_report):
             assert got[key] == want[key], f"{where}: {key}"
         assert _same_toolkit_text(got["toolkit"], want["toolkit"]), (
             f"{where}: toolkit {got['toolkit']!r}, baseline {want['toolkit']!r}")
+
+
+def test_file_writer_writes_each_job_once_its_results_are_in(tmp_path):
+    """The figures and tables are written as the studies finish (with workers), but the
+    report lists them in the jobs' order, and a job whose results never come is an error."""
+    import pytest
+
+    from avianid.studies.reproduce_files import _FileWriter
+
+    def job(name):
+        def write(stage, results):
+            path = stage / "csv" / f"{name}.txt"
+            path.write_text(str(results[name]))
+            return [path]
+        return (name,), write
+
+    writer = _FileWriter(tmp_path, [job("a"), job("b"), job("c")])
+    results = {"b": 2}
+    assert writer.write_one(results) and not writer.write_one(results)  # only b is ready
+    results.update(a=1)
+    assert writer.write_one(results) and not writer.write_one(results)
+    assert writer.files() == ["csv/a.txt", "csv/b.txt"]
+    with pytest.raises(RuntimeError, match="missing"):
+        writer.write_all(results)
+    results.update(c=3)
+    writer.write_all(results)
+    assert writer.files() == ["csv/a.txt", "csv/b.txt", "csv/c.txt"]
+    assert (tmp_path / "csv" / "c.txt").read_text() == "3"
+
+
+def test_sensitivity_rows_read_the_variant_runs_from_the_causes_table():
+    """The inertial variants are run once, for the sensitivity rows and the causes alike:
+    the rows take a run the table already holds (here, planted) instead of running it."""
+    from types import SimpleNamespace
+
+    from avianid.studies.report_rows import Reproduction
+    from avianid.studies.reproduce import SENSITIVITY_STATEMENTS, sensitivity_rows
+    from avianid.studies.reproduce_causes import SENSITIVITY_VARIANTS, _Runs
+
+    def run(angle, speed):
+        return None, SimpleNamespace(summary=SimpleNamespace(take_off_angle_deg=angle,
+                                                             take_off_speed_m_s=speed))
+
+    base = SimpleNamespace(simulation=run(80.0, 2.0)[1])
+    runs = _Runs(bird=None, trial=None)  # no bird: a run not planted would fail
+    for i, (variant, _) in enumerate(SENSITIVITY_VARIANTS.values()):
+        key = tuple(sorted(variant.items())) if isinstance(variant, dict) else variant
+        runs.cache[(key, "paper", "firm")] = run(80.0 + i + 1, 2.0 * (1 + 0.001 * (i + 1)))
+    rep = Reproduction(results={"ground": (None, {"firm": base}, 0.1)})
+    sensitivity_rows(rep, runs)
+    assert [r.statement for r in rep.rows] == [s for s, _ in SENSITIVITY_STATEMENTS]
+    for i, row in enumerate(rep.rows):
+        assert row.toolkit == f"trajectory {i + 1:+.2f} deg, speed {0.1 * (i + 1):+.2f} %"
+
+
+def test_cause_runs_rk4_first_and_adaptive_only_where_allowed():
+    from avianid.studies.reproduce_causes import run_settings
+    from avianid.studies.reproduce_parallel import cause_run_keys
+
+    keys = cause_run_keys()
+    assert len(set(keys)) == len(keys)
+    integrators = [run_settings(k[1]).integrator for k in keys]
+    assert integrators == sorted(integrators, key=lambda i: i != "rk4")  # RK4 (longest) first
+    assert run_settings("paper").integrator == run_settings("loaded").integrator == "rk4"
+    assert run_settings("paper").dt_s == 1e-5
+    assert run_settings("coulomb").integrator == "adaptive"

@@ -25,7 +25,13 @@ from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import build_model, load_bird
 from ..simulate import SimulationSettings
 from .report_rows import Reproduction, Row
-from .reproduce_causes import SLIP_STATEMENT, causes_and_friction, friction_markdown
+from .reproduce_causes import (
+    SENSITIVITY_VARIANTS,
+    SLIP_STATEMENT,
+    _Runs,
+    causes_and_friction,
+    friction_markdown,
+)
 from .reproduce_compliance import (
     COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD,
     COMPLIANCE_JOINT_STIFFNESS_OVER_MGL,
@@ -363,9 +369,20 @@ def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
     return bird, trial
 
 
-def numerics_rows(rep: Reproduction, bird, trial):
-    """Step halving (sec. 3) and the inertial sensitivity studies (sec. 3)."""
-    sec = "numerics and sensitivity (sec. 3), guinea fowl, firm ground"
+def numerics_rows(rep: Reproduction, bird, trial, runs: _Runs | None = None):
+    """Step halving (sec. 3) and the inertial sensitivity studies (sec. 3).  ``runs``: the
+    causes' run table the variants' runs are taken from and left in (the causes ask for the
+    same runs; None: a table of its own)."""
+    step_halving_rows(rep, bird, trial)
+    sensitivity_rows(rep, _Runs(bird, trial) if runs is None else runs)
+
+
+NUMERICS_SECTION = "numerics and sensitivity (sec. 3), guinea fowl, firm ground"
+
+
+def step_halving_rows(rep: Reproduction, bird, trial):
+    """Sec. 3: the paper's firm run again at half the RK4 step."""
+    sec = NUMERICS_SECTION
     base = rep.results["ground"][1]["firm"].simulation
     half = run_ground(bird, trial.motion, "firm", SimulationSettings(dt_s=5e-6)).simulation
     b, h = base.summary, half.summary
@@ -385,25 +402,27 @@ def numerics_rows(rep: Reproduction, bird, trial):
             d_grf < 0.005, "largest pointwise difference / peak"),
     ]
 
-    def variant(**kw):
-        bv = load_bird("guinea_fowl", "ground", wings=False, **kw)
-        return run_ground(bv, trial.motion, "firm", SimulationSettings()).simulation.summary
 
-    foot = bird.morphology.foot_length_m
-    studies = [
-        ("doubled body inertia (slenderness 3): trajectory +6 deg, speed < 1 %", "+6 deg",
-         dict(slenderness=3.0), 6.0),
-        ("realistic leg masses vs massless: trajectory -5 deg, speed < 1 %", "-5 deg",
-         dict(massive_legs=True), -5.0),
-        ("CoG +10 % of foot length: trajectory change 2 deg, speed < 1 %", "2 deg",
-         dict(cog_shift_m=0.1 * foot), 2.0),
-        ("CoG -10 % of foot length: trajectory change 2 deg, speed < 1 %", "2 deg",
-         dict(cog_shift_m=-0.1 * foot), 2.0),
-    ]
+SENSITIVITY_STATEMENTS = (
+    ("doubled body inertia (slenderness 3): trajectory +6 deg, speed < 1 %", "+6 deg"),
+    ("realistic leg masses vs massless: trajectory -5 deg, speed < 1 %", "-5 deg"),
+    ("CoG +10 % of foot length: trajectory change 2 deg, speed < 1 %", "2 deg"),
+    ("CoG -10 % of foot length: trajectory change 2 deg, speed < 1 %", "2 deg"),
+)
+"""The inertial sensitivity rows (statement, the paper's figure); each statement starts
+with its :data:`avianid.studies.reproduce_causes.SENSITIVITY_VARIANTS` key."""
+
+
+def sensitivity_rows(rep: Reproduction, runs: _Runs):
+    """Sec. 3: the inertial variants on firm ground (paper's friction, RK4 1e-5 s) against
+    the paper's firm run; ``runs``: the causes' run table (see :func:`numerics_rows`)."""
+    sec = NUMERICS_SECTION
+    b = rep.results["ground"][1]["firm"].simulation.summary
     rep.results["sensitivity"] = {}
-    for text, paper, kw, expected in studies:
+    for text, paper in SENSITIVITY_STATEMENTS:
+        variant, expected = next(v for p, v in SENSITIVITY_VARIANTS.items() if text.startswith(p))
         try:
-            v = variant(**kw)
+            v = runs.get(variant)[1].summary
         except Exception as err:  # noqa: BLE001 -- a failed study is a report row, not a crash
             rep.rows.append(Row(sec, text, paper, f"failed: {err}", False, ""))
             continue
@@ -454,10 +473,13 @@ STEPS = (("stability map", stability_map_rows), ("analytical jumpers", analytic_
          ("diamond dove perch", dove_rows))
 
 
-def run_reproduction(*, progress: bool = True, workers: int | None = None) -> Reproduction:
+def run_reproduction(*, progress: bool = True, workers: int | None = None,
+                     idle=None) -> Reproduction:
     """Every study of the report.  ``workers``: worker processes for the independent
     simulations (:mod:`avianid.studies.reproduce_parallel`; the same rows); None: one per
-    CPU; 0 or 1: everything in this process, in turn."""
+    CPU; 0 or 1: everything in this process, in turn.  ``idle``: with workers, called
+    whenever this process would wait for them (see
+    :func:`avianid.studies.reproduce_parallel.run_parallel`); never called without."""
     import os
 
     workers = (os.cpu_count() or 1) if workers is None else workers
@@ -465,7 +487,7 @@ def run_reproduction(*, progress: bool = True, workers: int | None = None) -> Re
     if workers > 1:
         from .reproduce_parallel import run_parallel
 
-        return run_parallel(bar, STEPS, workers)
+        return run_parallel(bar, STEPS, workers, idle)
     rep = Reproduction()
 
     def timed(label: str, fn, *args, bar_label: str | None = None):
@@ -478,10 +500,12 @@ def run_reproduction(*, progress: bool = True, workers: int | None = None) -> Re
     for label, fn in STEPS:
         timed(label, fn)
     bird, trial = timed("guinea fowl, 3 stiffnesses", guinea_fowl_rows)
-    timed("numerics and sensitivity", numerics_rows, bird, trial, bar_label="step halving and sensitivity")
+    runs = _Runs(bird, trial)  # the variants' runs serve the sensitivity rows and the causes
+    timed("numerics and sensitivity", numerics_rows, bird, trial, runs,
+          bar_label="step halving and sensitivity")
     timed("kinematic modulation", modulation_rows, bird, trial)
     timed("joint actuation and articulated foot", compliance_rows)
-    timed("friction laws and causes", causes_and_friction, bird, trial)
+    timed("friction laws and causes", lambda r: causes_and_friction(r, bird, trial, runs=runs))
     return rep
 
 

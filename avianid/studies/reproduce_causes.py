@@ -33,6 +33,23 @@ SENSITIVITY_VARIANTS = {
 """Statement prefix of each inertial sensitivity row -> (load_bird keywords, the paper's
 angle change [deg]); "cog+" / "cog-": a shift of +-10 % of the foot length."""
 
+ADAPTIVE_FRICTION_LAWS = ("coulomb",)
+"""Friction laws whose runs take the adaptive integrator (Dormand-Prince, contact events
+root-found; about 20 times faster than RK4 at 1e-5 s).  The Coulomb runs are compared
+only with one another (the law's base run and its inertial variants) and printed only in
+the friction-law table and the causes, so nothing of theirs hinges on RK4; they move by
+less than RK4's own step-halving change (angles by <= 0.006 deg, speeds by <= 0.01 %).
+The paper's law stays RK4: its runs are the paper's and the report rows' (the variants'
+changes are taken against the paper's RK4 run); "loaded" refuses the adaptive
+integrator (it chatters where a toe unloads)."""
+
+
+def run_settings(friction: str) -> SimulationSettings:
+    """The integration of a cause run under ``friction`` (:data:`ADAPTIVE_FRICTION_LAWS`)."""
+    if friction in ADAPTIVE_FRICTION_LAWS:
+        return SimulationSettings(integrator="adaptive")
+    return SimulationSettings(dt_s=1e-5)
+
 
 def _velocity(speed, angle_deg):
     a = math.radians(angle_deg)
@@ -61,7 +78,8 @@ def take_off_velocities(bird, sim) -> dict:
 
 
 class _Runs:
-    """Firm-ground guinea fowl runs, cached by (variant, friction law)."""
+    """Guinea fowl runs, cached by (variant, friction law, stiffness), integrated as
+    :func:`run_settings` says."""
 
     def __init__(self, bird, trial):
         self.bird, self.trial, self.cache = bird, trial, {}
@@ -85,7 +103,7 @@ class _Runs:
         if key not in self.cache:
             bird = self.bird_of(key[0])
             sim = run_ground(bird, self.trial.motion, ground_contact(stiffness, friction),
-                             SimulationSettings(dt_s=1e-5)).simulation
+                             run_settings(friction)).simulation
             self.cache[key] = (bird, sim)
         return self.cache[key]
 
@@ -165,10 +183,13 @@ def _f(x, fmt):
 
 def friction_markdown(table: list[dict]) -> list[str]:
     """REPORT.md lines of the friction-law comparison."""
-    lines = ["", "## contact friction laws (beyond the paper), guinea fowl, RK4 1e-5 s", "",
+    lines = ["", "## contact friction laws (beyond the paper), guinea fowl, RK4 1e-5 s "
+             "(coulomb: adaptive)", "",
              "paper: the damper while a toe is below the surface (the paper's, every row above); "
              "loaded: only while the normal force is positive; coulomb: saturated at mu f_n, "
-             "mu = 1. Flight: the free-flight CoM velocity carried back to the take-off instant. "
+             "mu = 1. The coulomb runs take the adaptive integrator (Dormand-Prince, contact events "
+             "root-found), the others RK4 at 1e-5 s. Flight: the free-flight CoM velocity carried "
+             "back to the take-off instant. "
              "Peaks located at the integration steps and the contact events.", "",
              "| ground | friction | take-off [s] | speed [m/s] | angle [deg] | flight start [s] | "
              "flight speed [m/s] | flight angle [deg] | peak F_y/mg | peak abs F_x/mg | "

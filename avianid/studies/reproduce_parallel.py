@@ -6,15 +6,18 @@ actuation, articulated foot: the PD study and the compliance experiment, two tas
 and the friction-law and cause runs.  Here they are
 tasks on a pool of spawned worker processes (:class:`concurrent.futures.ProcessPoolExecutor`)
 while this process does the light studies (stability map, analytical jumpers, dove
-perch); then the rows are put together in the report's order and every row's cause is
-set from the runs, as :func:`avianid.studies.reproduce.run_reproduction` does in one
-process.
+perch) and then, while it waits, whatever its caller's ``idle`` does (``avianid
+reproduce`` writes the figures, tables and replays of the sections already done); then
+the rows are put together in the report's order and every row's cause is set from the
+runs, as :func:`avianid.studies.reproduce.run_reproduction` does in one process.
 
 Results are identical to the one-process run: each task is the same function on the same
 inputs (the models and trials rebuilt from the bundled files give the same numbers), and
 what is shared is computed once: the paper's firm run goes from the guinea fowl task to
-the step-halving task and into the cause runs' table instead of being run again.  The
-longest tasks are queued first and the step-halving study as soon as its base run is in.
+the step-halving task and into the cause runs' table instead of being run again, and the
+inertial variants' runs are the cause runs' (the sensitivity rows read them from the
+table).  The longest tasks are queued first (the dynamic ones, then the RK4 cause runs,
+then the adaptive ones) and the step-halving study as soon as its base run is in.
 """
 
 from __future__ import annotations
@@ -25,7 +28,13 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import load_bird
 from .report_rows import Reproduction
-from .reproduce_causes import FRICTION_LAWS, SENSITIVITY_VARIANTS, _Runs, causes_and_friction
+from .reproduce_causes import (
+    FRICTION_LAWS,
+    SENSITIVITY_VARIANTS,
+    _Runs,
+    causes_and_friction,
+    run_settings,
+)
 from .reproduce_compliance import compliance_experiment, compliance_pd, compliance_rows
 
 
@@ -42,9 +51,10 @@ def _section(name: str, ground=None):
     t0 = time.perf_counter()
     if name == "guinea fowl":
         r.guinea_fowl_rows(rep)
-    elif name == "numerics":
+    elif name == "numerics":  # the step halving; the sensitivity rows take the cause runs
         rep.results["ground"] = ground
-        r.numerics_rows(rep, ground[0], _guinea_fowl()[1])
+        r.step_halving_rows(rep, ground[0], _guinea_fowl()[1])
+        rep.results = {}  # the ground runs are the guinea fowl task's: not sent back
     elif name == "modulation":
         r.modulation_rows(rep, *_guinea_fowl())
     elif name == "compliance pd":
@@ -57,42 +67,72 @@ def _section(name: str, ground=None):
 
 
 def _cause_run(key):
-    """One run of the causes' table (:class:`avianid.studies.reproduce_causes._Runs`)."""
+    """One run of the causes' table (:class:`avianid.studies.reproduce_causes._Runs`):
+    (key, (bird, simulation) or the exception it raised, seconds).  A failed run is not
+    cached: the row that needs it runs it again and reports the failure."""
     t0 = time.perf_counter()
     runs = _Runs(*_guinea_fowl())
     variant = dict(key[0]) if isinstance(key[0], tuple) else key[0]
-    return key, runs.get(variant, *key[1:]), time.perf_counter() - t0
+    try:
+        value = runs.get(variant, *key[1:])
+    except Exception as err:  # noqa: BLE001 -- reported where the run is needed
+        value = err
+    return key, value, time.perf_counter() - t0
+
+
+def _sensitivity_key(key) -> bool:
+    """Whether a cause run is one of the sensitivity rows' (a variant, the paper's law)."""
+    variants = [tuple(sorted(v.items())) if isinstance(v, dict) else v
+                for v, _ in SENSITIVITY_VARIANTS.values()]
+    return key[1] == "paper" and key[2] == "firm" and key[0] in variants
 
 
 def cause_run_keys() -> list:
-    """The (variant, friction, stiffness) runs the friction-law comparison and the causes
-    ask for, besides the three paper runs (a key left out is only run later, in turn)."""
+    """The (variant, friction, stiffness) runs the sensitivity rows, the friction-law
+    comparison and the causes ask for, besides the three paper runs (a key left out is
+    only run later, in turn), the RK4 runs first (the longest first)."""
     keys = [(None, law, s) for s in ("soft", "firm", "hard") for law in FRICTION_LAWS
             if law != "paper"]
     for variant, _ in SENSITIVITY_VARIANTS.values():
         v = tuple(sorted(variant.items())) if isinstance(variant, dict) else variant
         keys += [(v, law, "firm") for law in FRICTION_LAWS]
-    return keys + [("legs added", "paper", "firm")]
+    keys.append(("legs added", "paper", "firm"))
+    return sorted(keys, key=lambda k: run_settings(k[1]).integrator != "rk4")  # stable
 
 
-def run_parallel(bar, light_steps, workers: int) -> Reproduction:
+_LOOKAHEAD = 2
+"""Tasks submitted beyond one per worker, so that a worker finishing while this process
+writes a figure finds its next task queued."""
+
+
+def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
     """The reproduction with ``workers`` worker processes (``light_steps``: the (label,
-    function) steps run here meanwhile; ``bar``: the progress bar, one step per section)."""
+    function) steps run here meanwhile; ``bar``: the progress bar, one step per section).
+
+    idle: called here with the results so far (``Reproduction.results``, the keys of the
+        sections done) whenever this process would wait for a worker; it does one piece of
+        work (a figure of a finished section) and returns True, or returns False when none
+        of its work is ready yet.
+    """
     import multiprocessing
+
+    from .reproduce import sensitivity_rows
 
     t_start = time.perf_counter()
     rep = Reproduction()
     sections: dict[str, tuple] = {}
     cause_runs: dict = {}
-    cause_time = 0.0
+    cause_time = sensitivity_time = 0.0
     ctx = multiprocessing.get_context("spawn")  # no copy of this process's threads or locks
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        queue = [("compliance pd",), ("compliance experiment",), ("guinea fowl",), ("modulation",)]
+        # the longest first, but the paper's runs at once: the figures and the step
+        # halving wait for them
+        queue = [("compliance experiment",), ("guinea fowl",), ("compliance pd",), ("modulation",)]
         queue += [("cause", k) for k in cause_run_keys()]
         running: dict = {}
 
         def fill():
-            while queue and len(running) < workers + 1:  # one queued ahead per pool
+            while queue and len(running) < workers + _LOOKAHEAD:
                 task = queue.pop(0)
                 fut = (pool.submit(_cause_run, task[1]) if task[0] == "cause"
                        else pool.submit(_section, *task))
@@ -105,15 +145,23 @@ def run_parallel(bar, light_steps, workers: int) -> Reproduction:
             rep.timings_s[label] = time.perf_counter() - t0
             bar.step(label)
         while running:
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            if idle is not None and idle(rep.results):
+                done = {fut for fut in running if fut.done()}
+            else:
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
             for fut in done:
                 task = running.pop(fut)
                 if task[0] == "cause":
                     key, value, seconds = fut.result()
-                    cause_runs[key] = value
-                    cause_time += seconds
+                    if not isinstance(value, Exception):
+                        cause_runs[key] = value
+                    if _sensitivity_key(key):
+                        sensitivity_time += seconds
+                    else:
+                        cause_time += seconds
                     continue
                 sections[task[0]] = fut.result()
+                rep.results.update(sections[task[0]][1])  # for the figures, at once
                 if task[0] == "guinea fowl":  # its firm run is the step-halving base
                     queue.insert(0, ("numerics", sections[task[0]][1]["ground"]))
             fill()
@@ -125,18 +173,21 @@ def run_parallel(bar, light_steps, workers: int) -> Reproduction:
     t0 = time.perf_counter()
     compliance_rows(part, pd[1]["pd_convergence"], experiment[1]["compliance"])
     sections["compliance"] = (part.rows, part.results, pd[2] + experiment[2] + time.perf_counter() - t0)
+    bird = rep.results["ground"][0]
+    runs = _Runs(bird, _guinea_fowl()[1])
+    runs.cache.update(cause_runs)
+    part = Reproduction(results={"ground": rep.results["ground"]})
+    t0 = time.perf_counter()
+    sensitivity_rows(part, runs)
+    rows, _, seconds = sections["numerics"]
+    sections["numerics"] = (rows + part.rows, {"sensitivity": part.results["sensitivity"]},
+                            seconds + sensitivity_time + time.perf_counter() - t0)
     for name in ("guinea fowl", "numerics", "modulation", "compliance"):
         rows, results, seconds = sections[name]
         rep.rows += rows
-        if name != "numerics":  # its copy of the ground runs is the guinea fowl task's
-            rep.results.update(results)
-        else:
-            rep.results["sensitivity"] = results["sensitivity"]
+        rep.results.update(results)
         rep.timings_s[labels[name]] = seconds
         bar.step(labels[name])
-    bird, runs_by_stiffness, _ = rep.results["ground"]
-    runs = _Runs(bird, _guinea_fowl()[1])
-    runs.cache.update(cause_runs)
     t0 = time.perf_counter()
     causes_and_friction(rep, bird, runs.trial, runs=runs)
     rep.timings_s["friction laws and causes"] = cause_time + time.perf_counter() - t0
