@@ -1,6 +1,13 @@
 """``avianid reproduce``'s output directory: figures, CSV tables, HTML replays, report.json
 and REPORT.md, from one :func:`avianid.studies.reproduce.run_reproduction`, written
-atomically (:func:`avianid.jobs.files.staged_output`)."""
+atomically (:func:`avianid.jobs.files.staged_output`: the directory is staged whole and
+moved into place only when everything is in).
+
+With worker processes the files are written in the staging directory while the studies
+run: this process, which would otherwise wait for the workers, writes each figure, table
+and replay as soon as the results it is drawn from are in (:class:`_FileWriter`); the
+files and the report's list of them are the same as when everything is written after the
+studies."""
 
 from __future__ import annotations
 

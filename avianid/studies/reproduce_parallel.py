@@ -5,11 +5,12 @@ step-halving and inertial-variant runs, the kinematic modulations, the dynamic (
 actuation, articulated foot: the PD study and the compliance experiment, two tasks) runs
 and the friction-law and cause runs.  Here they are
 tasks on a pool of spawned worker processes (:class:`concurrent.futures.ProcessPoolExecutor`)
-while this process does the light studies (stability map, analytical jumpers, dove
-perch) and then, while it waits, whatever its caller's ``idle`` does (``avianid
-reproduce`` writes the figures, tables and replays of the sections already done); then
-the rows are put together in the report's order and every row's cause is set from the
-runs, as :func:`avianid.studies.reproduce.run_reproduction` does in one process.
+while this process does the light studies (stability map, dove perch; the analytical
+jumpers go to the pool, see :data:`POOLED_STEPS`) and then, while it waits, whatever its
+caller's ``idle`` does (``avianid reproduce`` writes the figures, tables and replays of
+the sections already done); then the rows are put together in the report's order and
+every row's cause is set from the runs, as
+:func:`avianid.studies.reproduce.run_reproduction` does in one process.
 
 Results are identical to the one-process run: each task is the same function on the same
 inputs (the models and trials rebuilt from the bundled files give the same numbers), and
@@ -49,7 +50,9 @@ def _section(name: str, ground=None):
 
     rep = Reproduction()
     t0 = time.perf_counter()
-    if name == "guinea fowl":
+    if name in POOLED_STEPS:
+        dict(r.STEPS)[name](rep)
+    elif name == "guinea fowl":
         r.guinea_fowl_rows(rep)
     elif name == "numerics":  # the step halving; the sensitivity rows take the cause runs
         rep.results["ground"] = ground
@@ -100,6 +103,11 @@ def cause_run_keys() -> list:
     return sorted(keys, key=lambda k: run_settings(k[1]).integrator != "rk4")  # stable
 
 
+POOLED_STEPS = ("analytical jumpers",)
+"""Light steps run on the pool, not here: this process writes every figure, and the
+analytical jumpers' imports (scipy.optimize, which the workers' dynamic runs import
+anyway, and yourdfpy for the toy jumper) cost more than their computation."""
+
 _LOOKAHEAD = 2
 """Tasks submitted beyond one per worker, so that a worker finishing while this process
 writes a figure finds its next task queued."""
@@ -125,9 +133,11 @@ def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
     cause_time = sensitivity_time = 0.0
     ctx = multiprocessing.get_context("spawn")  # no copy of this process's threads or locks
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        # the longest first, but the paper's runs at once: the figures and the step
-        # halving wait for them
-        queue = [("compliance experiment",), ("guinea fowl",), ("compliance pd",), ("modulation",)]
+        # the longest first, but the paper's runs and the analytical jumpers at once: the
+        # figures (written here meanwhile) and the step halving wait for them
+        queue = [("compliance experiment",), ("guinea fowl",)]
+        queue += [(label,) for label, _ in light_steps if label in POOLED_STEPS]
+        queue += [("compliance pd",), ("modulation",)]
         queue += [("cause", k) for k in cause_run_keys()]
         running: dict = {}
 
@@ -140,9 +150,13 @@ def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
 
         fill()
         for label, fn in light_steps:  # here, while the pool works
+            if label in POOLED_STEPS:
+                continue
+            part = Reproduction()
             t0 = time.perf_counter()
-            fn(rep)
-            rep.timings_s[label] = time.perf_counter() - t0
+            fn(part)
+            sections[label] = (part.rows, part.results, time.perf_counter() - t0)
+            rep.results.update(part.results)
             bar.step(label)
         while running:
             if idle is not None and idle(rep.results):
@@ -162,9 +176,15 @@ def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
                     continue
                 sections[task[0]] = fut.result()
                 rep.results.update(sections[task[0]][1])  # for the figures, at once
+                if task[0] in POOLED_STEPS:
+                    bar.step(task[0])
                 if task[0] == "guinea fowl":  # its firm run is the step-halving base
                     queue.insert(0, ("numerics", sections[task[0]][1]["ground"]))
             fill()
+    for label, _ in light_steps:  # their rows first, in the report's order
+        rows, _, seconds = sections.pop(label)
+        rep.rows += rows
+        rep.timings_s[label] = seconds
     labels = {"guinea fowl": "guinea fowl, 3 stiffnesses", "numerics": "numerics and sensitivity",
               "modulation": "kinematic modulation",
               "compliance": "joint actuation and articulated foot"}
