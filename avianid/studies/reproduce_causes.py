@@ -37,8 +37,10 @@ ADAPTIVE_FRICTION_LAWS = ("coulomb",)
 """Friction laws whose runs take the adaptive integrator (Dormand-Prince, contact events
 root-found; about 20 times faster than RK4 at 1e-5 s).  The Coulomb runs are compared
 only with one another (the law's base run and its inertial variants) and printed only in
-the friction-law table and the causes, so nothing of theirs hinges on RK4; they move by
-less than RK4's own step-halving change (angles by <= 0.006 deg, speeds by <= 0.01 %).
+the friction-law table and the causes, so nothing of theirs hinges on RK4.  Measured
+against RK4 at 1e-5 s: angles within 0.006 deg (RK4's own step halving moves the paper's
+firm angle by 0.004 deg), speeds within 0.01 %, peak F_y within 0.06 %, slips within
+0.02 points of toe length; some printed last digits of the table and the causes move.
 The paper's law stays RK4: its runs are the paper's and the report rows' (the variants'
 changes are taken against the paper's RK4 run); "loaded" refuses the adaptive
 integrator (it chatters where a toe unloads)."""
