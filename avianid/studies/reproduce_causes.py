@@ -39,8 +39,9 @@ root-found; about 20 times faster than RK4 at 1e-5 s).  The Coulomb runs are com
 only with one another (the law's base run and its inertial variants) and printed only in
 the friction-law table and the causes, so nothing of theirs hinges on RK4.  Measured
 against RK4 at 1e-5 s: angles within 0.006 deg (RK4's own step halving moves the paper's
-firm angle by 0.004 deg), speeds within 0.01 %, peak F_y within 0.06 %, slips within
-0.02 points of toe length; some printed last digits of the table and the causes move.
+firm angle by 0.004 deg), speeds within 0.01 %, slips within 0.02 points of toe length,
+the table's peaks within 0.06 % (F_y) and 0.1 % (F_x); some printed last digits of the
+table and the causes move.
 The paper's law stays RK4: its runs are the paper's and the report rows' (the variants'
 changes are taken against the paper's RK4 run); "loaded" refuses the adaptive
 integrator (it chatters where a toe unloads)."""
