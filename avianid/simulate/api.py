@@ -9,9 +9,11 @@ Kinematic runs (every joint prescribed, no external forces) use the centroidal e
 
 from __future__ import annotations
 
+import gc
 import math
 import time as _time
 from collections.abc import Sequence
+from contextlib import contextmanager
 
 import numpy as np
 import pinocchio as pin
@@ -157,5 +159,22 @@ def _integrate(run_class, engine, law, settings, local, t0, t1, s0, wall0) -> Si
                          "integrator, or the 'coulomb' law", field="friction", value="loaded")
     run = run_class(engine, law, settings, toe_length)
     integrate = integrator_function(settings.integrator, run.ADAPTIVE_METHOD, run.fast_paths)
-    integrate(run, t0, t1, s0)
-    return run.result(t0, s0, rear, front, wall0)
+    with _collector_paused():
+        integrate(run, t0, t1, s0)
+        return run.result(t0, s0, rear, front, wall0)
+
+
+@contextmanager
+def _collector_paused():
+    """Python's cyclic garbage collector off for the integration: its loops allocate
+    millions of short-lived objects (freed by reference counting, no cycles), and each
+    collection walks every tracked object of the process, which in a long-lived process
+    (a notebook, a reproduction worker) cost RK4 a fifth of its time (measured).  It is
+    switched back on (if it was) whatever happens."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()

@@ -51,9 +51,14 @@ class _MultibodyRun:
         if dyn.has_prescribed:
             q[dyn.P_v] = ref[0][dyn.P_r]
             v[dyn.P_v] = ref[1][dyn.P_r]
-        pin.forwardKinematics(m, d, q, v)
         k, c = self.switch_law
         out = []
+        if dyn.loads.kinematics is not None:  # closed forms on a planar chain
+            for _, py, _, vy in dyn.loads.kinematics(q, v)[0]:
+                out.append(-py)
+                out.append(min(k * -py + c * -vy, k * -py))
+            return out
+        pin.forwardKinematics(m, d, q, v)
         lwa = pin.LOCAL_WORLD_ALIGNED
         for fid, _, _ in dyn.contacts:
             pen = -float(pin.updateFramePlacement(m, d, fid).translation[1])
