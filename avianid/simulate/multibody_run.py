@@ -67,6 +67,11 @@ class _MultibodyRun:
             out.append(min(k * pen + c * rate, k * pen))
         return out
 
+    @property
+    def has_exact_jacobian(self) -> bool:
+        """Whether :meth:`jacobian` gives the exact Jacobian (else None)."""
+        return self._jacobian is not None
+
     def jacobian(self, s: np.ndarray, ref):
         """(ds/dt, its exact Jacobian d(ds/dt)/ds (2 nv, 2 nv)) at state s
         (:mod:`.multibody_jacobian`), or None where that does not apply (external forces,

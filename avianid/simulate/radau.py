@@ -122,7 +122,7 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
         bd["contact_checks"] += 1
         return with_aux(t, s)[1]
 
-    exact = run.jacobian(np.asarray(s0, dtype=float), ref_at(t0)) is not None
+    exact = run.has_exact_jacobian
 
     def stage_jac(t, s):
         bd["jacobian"] += 1
