@@ -11,9 +11,10 @@ loads only what it needs.  Figures and the meshcat replay live in the leaf packa
 
 from __future__ import annotations
 
-import importlib
 import sys
 import types
+
+from ._lazy import lazy_exports
 
 __version__ = "0.1.0"
 
@@ -48,22 +49,9 @@ _MODULES: dict[str, tuple[str, ...]] = {
     ".studies.joint_compliance": ("joint_compliance_experiment", "pd_convergence_study"),
     ".studies.modulation": ("deepen_tmt_drop", "modulation_study", "scale_tmt_rate", "tmt_phases"),
 }
-_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
+__all__ = sorted(["__version__", *(n for names in _MODULES.values() for n in names)], key=str.lower)
 
-__all__ = sorted(["__version__", *_EXPORTS], key=str.lower)
-
-
-def __getattr__(name: str):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(module, __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+_EXPORTS, __getattr__, __dir__ = lazy_exports(__name__, _MODULES, globals(), __all__)
 
 
 class _Package(types.ModuleType):

@@ -6,7 +6,7 @@ first use, so a sweep worker loads only the modules its cases run.
 
 from __future__ import annotations
 
-import importlib
+from .._lazy import lazy_exports
 
 # public name -> the module (relative to this package) that defines it
 _MODULES: dict[str, tuple[str, ...]] = {
@@ -17,8 +17,6 @@ _MODULES: dict[str, tuple[str, ...]] = {
     ".result_dir": ("LoadedResult", "load_result", "write_result"),
     ".run": ("run_job",),
 }
-_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
-
 __all__ = [
     "GroundJob",
     "GroundOptions",
@@ -39,15 +37,4 @@ __all__ = [
     "write_result",
 ]
 
-
-def __getattr__(name: str):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(module, __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+_EXPORTS, __getattr__, __dir__ = lazy_exports(__name__, _MODULES, globals(), __all__)

@@ -6,7 +6,7 @@ first use, so a sweep worker loads only the modules its cases run.
 
 from __future__ import annotations
 
-import importlib
+from .._lazy import lazy_exports
 
 # public name -> the module (relative to this package) that defines it
 _MODULES: dict[str, tuple[str, ...]] = {
@@ -22,8 +22,6 @@ _MODULES: dict[str, tuple[str, ...]] = {
     ".trials": ("Trial", "bundled_trials", "load_trial"),
     ".wing": ("WingKinematicsParams", "wing_motion", "wing_pose"),
 }
-_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
-
 __all__ = [
     "ABSOLUTE_SEGMENTS",
     "absolute_to_relative",
@@ -54,15 +52,4 @@ __all__ = [
     "write_mot",
 ]
 
-
-def __getattr__(name: str):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(module, __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+_EXPORTS, __getattr__, __dir__ = lazy_exports(__name__, _MODULES, globals(), __all__)

@@ -12,7 +12,7 @@ this package to reach :mod:`.cases`, does not load the spec reader, the tables o
 
 from __future__ import annotations
 
-import importlib
+from ..._lazy import lazy_exports
 
 # public name -> the module (relative to this package) that defines it
 _MODULES: dict[str, tuple[str, ...]] = {
@@ -30,8 +30,6 @@ _MODULES: dict[str, tuple[str, ...]] = {
               "load_spec", "spec_from_dict"),
     ".throughput": ("bench_spec", "bench_sweep"),
 }
-_EXPORTS = {name: module for module, names in _MODULES.items() for name in names}
-
 __all__ = [
     "add_arguments",
     "available_kinematics",
@@ -73,15 +71,4 @@ __all__ = [
     "write_table",
 ]
 
-
-def __getattr__(name: str):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(module, __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+_EXPORTS, __getattr__, __dir__ = lazy_exports(__name__, _MODULES, globals(), __all__)
