@@ -10,6 +10,7 @@ worker imports neither the spec reader, the tables, the CLI nor the other jobs.
 
 import importlib
 import json
+import os
 import subprocess
 import sys
 
@@ -213,3 +214,55 @@ def test_a_pool_worker_imports_only_what_its_case_runs():
     unwanted |= {f"avianid.kinematics.{m}" for m in ("landmarks", "landmark_files", "mot",
                                                      "force_plate_file")}
     assert loaded & unwanted == set()
+
+
+def test_the_pool_forks_only_while_no_other_thread_runs(monkeypatch):
+    import threading
+
+    from avianid.studies.sweep.runner import pool_start_method
+
+    monkeypatch.delenv("AVIANID_POOL_START", raising=False)
+    linux = sys.platform.startswith("linux")
+    monkeypatch.setattr(threading, "active_count", lambda: 1)
+    assert pool_start_method() == ("fork" if linux else "spawn")
+    monkeypatch.undo()
+    monkeypatch.delenv("AVIANID_POOL_START", raising=False)
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait, daemon=True)
+    other.start()
+    try:
+        assert pool_start_method() == "spawn"  # a kernel's or a client's thread: no fork
+    finally:
+        stop.set()
+        other.join()
+    monkeypatch.setenv("AVIANID_POOL_START", "spawn")
+    assert pool_start_method() == "spawn"
+
+
+def test_a_bad_start_override_fails_before_any_file(tmp_path, monkeypatch):
+    monkeypatch.setenv("AVIANID_POOL_START", "threads")
+    out = tmp_path / "out"
+    with pytest.raises(InputError, match="AVIANID_POOL_START") as err:
+        sweep.run_sweep(sweep.bench_spec(2), out, workers=1, progress=False)
+    assert "spawn" in str(err.value)
+    assert not out.exists()
+
+
+def test_forked_and_spawned_workers_give_the_same_records(tmp_path, monkeypatch):
+    """The same cases on a forked and on a spawned one-worker pool: identical records
+    (all but the timing, host and pid fields), and the pool took the start asked for."""
+    spec = sweep.bench_spec(2)
+    recs = {}
+    for method in ("fork", "spawn"):
+        if method == "fork" and not sys.platform.startswith("linux"):
+            continue
+        monkeypatch.setenv("AVIANID_POOL_START", method)
+        out = tmp_path / method
+        rep = sweep.run_sweep(spec, out, workers=1, progress=False)
+        assert rep.ok and rep.ran == 2, rep.problems
+        recs[method] = [sweep.read_case(out, c.case_id) for c in spec.cases]
+        assert all(r["pid"] != os.getpid() for r in recs[method])  # not run in this process
+    if len(recs) == 2:
+        for a, b in zip(recs["fork"], recs["spawn"], strict=True):
+            assert {k: v for k, v in a.items() if k not in ("elapsed_s", "pid")} == \
+                   {k: v for k, v in b.items() if k not in ("elapsed_s", "pid")}

@@ -198,6 +198,21 @@ JOBS: dict[str, Callable[[Mapping[str, Any]], dict[str, float]]] = {
 }
 """Job name -> case function: plain parameter dict in, flat dict of summary outputs out."""
 
+_JOB_MODULES = {
+    "perch": ("avianid.jobs.inputs", "avianid.jobs.perch"),
+    "ground": ("avianid.jobs.inputs", "avianid.jobs.ground", "avianid.simulate.api"),
+}
+"""The modules a job's cases import on their first run (they import them lazily)."""
+
+
+def preload(job: str) -> None:
+    """Import what ``job``'s cases need, here: a pool that forks its workers afterwards
+    imports it once instead of once per worker.  The cases' results do not depend on it."""
+    import importlib
+
+    for name in _JOB_MODULES.get(job, ()):
+        importlib.import_module(name)
+
 
 def _json_floats(outputs: Mapping[str, Any]) -> dict:
     """Outputs as JSON values: bools, ints, strings and None kept; other numbers as floats,

@@ -1,11 +1,12 @@
-"""Running a sweep: in this process, on a pool of spawned processes, or on a Dask cluster.
+"""Running a sweep: in this process, on a pool of local processes, or on a Dask cluster.
 
-``workers=0`` runs the cases in this process; ``workers=N`` uses a pool of N spawned
-processes (Pinocchio objects are not picklable, so every worker builds its models from the
-plain parameter dict); ``scheduler=ADDRESS`` submits the same function to an existing Dask
-distributed cluster (the workers need avianid installed; they do not need to share the
-file system, since the client writes the files).  One sweep at a time may write to an
-output directory (an advisory lock, released by the OS even if the process is killed).
+``workers=0`` runs the cases in this process; ``workers=N`` uses a pool of N local
+processes, forked where that is safe and spawned otherwise (Pinocchio objects are not
+picklable, so every worker builds its models from the plain parameter dict);
+``scheduler=ADDRESS`` submits the same function to an existing Dask distributed cluster
+(the workers need avianid installed; they do not need to share the file system, since the
+client writes the files).  One sweep at a time may write to an output directory (an
+advisory lock, released by the OS even if the process is killed).
 
 A sweep that is killed loses at most the cases in flight, and re-running it skips every
 case that already has a file.  Cases that failed are skipped too (an error is a
@@ -24,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ...errors import InputError
-from .cases import run_case
+from .cases import preload, run_case
 from .files import _atomic_write, _locked, read_case, write_table
 from .spec import SweepCase, SweepSpec
 from .worker import exit_with_parent
@@ -105,16 +106,48 @@ def _run_serial(job, todo, sink):
         sink(case, run_case(job, case.params, case.case_id))
 
 
-def _run_pool(job, todo, sink, workers: int, problems: list, while_starting=None):
-    """Run ``todo`` on a pool of ``workers`` spawned processes; ``while_starting()`` runs
-    once the cases are submitted, while the workers start (they import for a while)."""
+def pool_start_method() -> str:
+    """How the local pool's workers start: ``"fork"`` where that is safe, else ``"spawn"``.
+
+    A forked worker starts in milliseconds with this process's imports (and its remembered
+    species, trials and motion checks); a spawned one starts a fresh interpreter and imports
+    the toolkit and Pinocchio again, about 0.7 s on a 2-core machine, which is on the
+    sweep's clock.  Fork is taken only on Linux and only while this process runs no other
+    Python thread: a notebook kernel, a Dask client or a viewer runs threads that a fork
+    would copy in whatever lock they hold, and macOS's system libraries are not fork-safe.
+    The pool forks all its workers before it starts its own manager thread.
+    ``AVIANID_POOL_START=spawn`` (or ``fork``) overrides the choice; fork is refused where
+    the platform does not have it.
+    """
+    import multiprocessing
+    import threading
+
+    methods = multiprocessing.get_all_start_methods()
+    asked = os.environ.get("AVIANID_POOL_START", "").strip().lower()
+    if asked:
+        if asked not in ("fork", "spawn") or asked not in methods:
+            raise InputError(f"AVIANID_POOL_START={asked!r}: use 'spawn'"
+                             + (" or 'fork'" if "fork" in methods else "")
+                             + " (or unset it to let the sweep choose)",
+                             field="AVIANID_POOL_START", value=asked)
+        return asked
+    if sys.platform.startswith("linux") and "fork" in methods and threading.active_count() == 1:
+        return "fork"
+    return "spawn"
+
+
+def _run_pool(job, todo, sink, workers: int, problems: list, start: str,
+              while_starting=None):
+    """Run ``todo`` on a pool of ``workers`` processes started by ``start`` (``"fork"`` or
+    ``"spawn"``, see :func:`pool_start_method`); ``while_starting()`` runs once the cases
+    are submitted, while the workers start (a spawned one imports for a while)."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
-    # spawn, not fork: the driving process may hold threads (Dask, a notebook kernel) that
-    # a fork would copy in a locked state.
-    ctx = multiprocessing.get_context("spawn")
+    if start == "fork":
+        preload(job)
+    ctx = multiprocessing.get_context(start)
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
                                initializer=exit_with_parent, initargs=(os.getpid(),))
     broken = 0
@@ -180,8 +213,9 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
               progress: bool = True, stream=None) -> SweepReport:
     """Run every case of ``spec`` not yet done in ``out_dir``, then rebuild the table.
 
-    ``workers``: 0 = in this process, N >= 1 = a pool of N spawned processes (so a script
-    calling this needs the usual ``if __name__ == "__main__":`` guard), None = one per CPU
+    ``workers``: 0 = in this process, N >= 1 = a pool of N local processes, forked where
+    :func:`pool_start_method` finds that safe, else spawned (so a script calling this needs
+    the usual ``if __name__ == "__main__":`` guard), None = one per CPU
     (at most one per case).  ``scheduler``: address of a Dask distributed scheduler (then
     ``workers`` is ignored).  ``retry_failed``: re-run cases recorded as errors.
     """
@@ -192,6 +226,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 0):
         raise InputError("must be an integer >= 0", field="workers", value=workers)
+    start = None if scheduler else pool_start_method()  # a bad override fails before any file
     cases_dir = out / "cases"
     cases_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -252,7 +287,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
             else:
                 backend, n_workers = f"{n} local process{'es' if n > 1 else ''}", n
                 try:
-                    _run_pool(spec.job, todo, sink, n, problems, while_starting=write_spec)
+                    _run_pool(spec.job, todo, sink, n, problems, start, while_starting=write_spec)
                 finally:
                     write_spec()
         write_table(spec, out)

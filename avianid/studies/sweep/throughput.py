@@ -40,12 +40,21 @@ def bench_sweep(n_cases: int = 16, workers: Iterable[int] = (1, 2), *,
     "cases_per_s", "cases_per_s_per_worker", "mean_case_s"}], "speedup": {N: rate_N /
     rate_first}} (workers=0: in this process, one worker); ``mean_case_s``
     is the mean time inside the case function (so wall_s - n_cases * mean_case_s / N is
-    the overhead: starting the pool, imports, model building is inside)."""
+    the overhead: starting the pool, imports, model building is inside); ``start_method``
+    is how the pool's workers started (:func:`.runner.pool_start_method`).  Every run
+    starts with this process's remembered species, trials and motion checks forgotten, so
+    that a forked worker starts as cold as the workers of ``avianid sweep`` do."""
+    from ...jobs import checked_motions
+    from . import memo
+    from .runner import pool_start_method
+
     spec = bench_spec(n_cases, job)
     runs = []
     with tempfile.TemporaryDirectory(prefix="avianid-bench-sweep-") as tmp:
         for n in workers:
             out = Path(tmp) / f"w{n}"
+            checked_motions.clear_memory()
+            memo.clear_memory()
             t0 = time.perf_counter()
             rep = run_sweep(spec, out, workers=n, progress=False)
             wall = time.perf_counter() - t0
@@ -60,6 +69,7 @@ def bench_sweep(n_cases: int = 16, workers: Iterable[int] = (1, 2), *,
     first = runs[0]["cases_per_s"] if runs else float("nan")
     return {"job": job, "n_cases": n_cases, "cpu_count": os.cpu_count(),
             "kinematics": spec.cases[0].params["kinematics"], "runs": runs,
+            "start_method": pool_start_method(),
             "speedup": {r["workers"]: r["cases_per_s"] / first for r in runs}}
 
 
