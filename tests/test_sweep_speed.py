@@ -219,7 +219,7 @@ def test_a_pool_worker_imports_only_what_its_case_runs():
 def test_the_pool_forks_only_while_no_other_thread_runs(monkeypatch):
     import threading
 
-    from avianid.studies.sweep.runner import pool_start_method
+    from avianid.studies.pool_start import pool_start_method
 
     monkeypatch.delenv("AVIANID_POOL_START", raising=False)
     linux = sys.platform.startswith("linux")

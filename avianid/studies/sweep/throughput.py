@@ -41,12 +41,12 @@ def bench_sweep(n_cases: int = 16, workers: Iterable[int] = (1, 2), *,
     rate_first}} (workers=0: in this process, one worker); ``mean_case_s``
     is the mean time inside the case function (so wall_s - n_cases * mean_case_s / N is
     the overhead: starting the pool, imports, model building is inside); ``start_method``
-    is how the pool's workers started (:func:`.runner.pool_start_method`).  Every run
+    is how the pool's workers started (:func:`avianid.studies.pool_start.pool_start_method`).  Every run
     starts with this process's remembered species, trials and motion checks forgotten, so
     that a forked worker starts as cold as the workers of ``avianid sweep`` do."""
     from ...jobs import checked_motions
+    from ..pool_start import pool_start_method
     from . import memo
-    from .runner import pool_start_method
 
     spec = bench_spec(n_cases, job)
     runs = []
