@@ -54,6 +54,15 @@ def articulated_foot_joints(
     return tuple(PassiveJoint(n, stiffness_n_m_per_rad, damping_n_m_s_per_rad) for n in FOOT_JOINTS)
 
 
+def _fast_index(idx: np.ndarray):
+    """A slice for a run of consecutive indices (a view: cheaper to read and write than
+    the integer array), else the array itself."""
+    idx = np.asarray(idx, dtype=int)
+    if idx.size and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)):
+        return slice(int(idx[0]), int(idx[0]) + idx.size)
+    return idx
+
+
 class _Dynamic:
     """Model, motion and torque laws of a dynamic run: validation and the Pinocchio side."""
 
@@ -117,6 +126,7 @@ class _Dynamic:
         self.free_names = tuple(n for n in names if n not in prescribed)
         self.free_v = np.array([vidx[n] for n in self.free_names], dtype=int)
         self.has_prescribed = bool(prescribed)
+        self._P_v, self._P_r, self._F_v = (_fast_index(x) for x in (self.P_v, self.P_r, self.F_v))
         self.mass = _model_mass(m)
         self.contact_names = tuple(contact_frames)
         self.contacts = []  # (frame id, parent joint id, on the root)
@@ -125,6 +135,12 @@ class _Dynamic:
             self.contacts.append((fid, jid, jid == 1))
         self.contact_joints = sorted({j for _, j, root in self.contacts if not root})
         self.loads = ContactLoads(m, self.contacts)
+        # the torque laws and the contact loads in floats where they are the passive joints'
+        # and the planar closed forms' (the articulated foot on prescribed legs)
+        self._passive_rows = tuple(zip(self.F_v.tolist(), self.F_k.tolist(), self.F_c.tolist(),
+                                       self.F_rest.tolist(), strict=True))
+        self._float_torques = (self._passive_floats if not driven and self.loads.kinematics is not None
+                               else None)
         self.contact_joint_set = frozenset(self.contact_joints)
         self.fext = pin.StdVec_Force()
         for _ in range(m.njoints):
@@ -228,31 +244,43 @@ class _Dynamic:
             ff = self._feedforward(qr, vr, ar) if self.feedforward else 0.0
             tau[D] = drive_torque(qr[Dr], vr[Dr], q[D], v[D], self.K, self.C, ff)
         if self.passive_names:
-            F = self.F_v
+            F = self._F_v
             tau[F] = passive_torque(q[F], v[F], self.F_k, self.F_c, self.F_rest)
+        return tau
+
+    def _passive_floats(self, q, v) -> list:
+        """:meth:`torques` without driven joints, in floats (the same operations)."""
+        qq, vv = q.tolist(), v.tolist()
+        tau = [0.0] * self.nv
+        for i, k, c, rest in self._passive_rows:
+            tau[i] = -k * (qq[i] - rest) - c * vv[i]
         return tau
 
     def evaluate(self, q, v, qr, vr, ar, forces, aux):
         """Accelerations (nv,) at (q, v); q and v get the prescribed entries set in place."""
         m, d = self.model, self.data
+        P_v, P_r = self._P_v, self._P_r
         if self.has_prescribed:
-            q[self.P_v] = qr[self.P_r]
-            v[self.P_v] = vr[self.P_r]
-        tau = self.torques(q, v, qr, vr, ar)
-        if self.loads.needs_forward_kinematics(self.external_forces is None):
-            pin.forwardKinematics(m, d, q, v)
-        self._contact_loads(q, v, forces, aux, tau)
-        if self.external_forces is not None:
-            self._add_external(q, v)
+            q[P_v] = qr[P_r]
+            v[P_v] = vr[P_r]
+        planar = self.external_forces is None
+        if planar and self._float_torques is not None:
+            tau = np.array(self.loads.planar_torques(q, v, forces, aux, self._float_torques(q, v)))
+        else:
+            tau = self.torques(q, v, qr, vr, ar)
+            if self.loads.needs_forward_kinematics(planar):
+                pin.forwardKinematics(m, d, q, v)
+            self.loads(m, d, q, v, forces, aux, tau, self.fext, planar=planar)
+            if not planar:
+                self._add_external(q, v)
         if not self.has_prescribed:
             return pin.aba(m, d, q, v, tau, self.fext).copy()
         a = np.zeros(self.nv)
-        a[self.P_v] = ar[self.P_r]
+        a[P_v] = ar[P_r]
         r = pin.rnea(m, d, q, v, a, self.fext)
         M = pin.crba(m, d, q)
-        U = self.U
         # crba fills the upper triangle, which is all the Cholesky solve reads
-        a[U] = self._dposv(M[self.UU], tau[U] - r[U], lower=0)[1]
+        a[self.U] = self._dposv(M[self.UU], (tau - r)[self.U], lower=0)[1]
         return a
 
     def _add_external(self, q, v) -> None:

@@ -35,6 +35,8 @@ class ContactLoads:
                     j = int(model.parents[j])
                 self.planar_paths.append(path[::-1])
         self.path_joints = sorted({j for path in self.planar_paths or [] for _, j in path})
+        self.on_root = tuple(bool(root) for _, _, root in contacts)
+        self.last_kinematics = None
         self.contact_tau = np.zeros(model.nv)
         """The generalised forces of the points off the root, from the last call (planar)."""
         self.kinematics = PlanarPoints(model, contacts) if self.planar_paths is not None else None
@@ -49,9 +51,12 @@ class ContactLoads:
         """Add the loads at (q, v) to tau (nv,) and, off a planar chain or with ``planar``
         False, to fext; append (px, py, vt, f_t, f_n) per point to aux.  ``data`` must hold
         the forward kinematics at (q, v) where :meth:`needs_forward_kinematics`."""
+        if planar and self.kinematics is not None:
+            self._planar(q, v, forces, aux, tau)
+            return
         lwa = pin.LOCAL_WORLD_ALIGNED
         acc = {}
-        fast = planar and self.kinematics is not None
+        fast = False
         planar = planar and self.planar_paths is not None
         oMi = data.oMi
         tc = None
@@ -104,6 +109,46 @@ class ContactLoads:
             fext[jid] = oMi[jid].actInv(world)
 
 
+    def _planar(self, q, v, forces, aux, tau) -> None:
+        """:meth:`__call__` on a planar chain from the closed-form kinematics."""
+        tau[:] = self.planar_torques(q, v, forces, aux, tau.tolist())
+
+    def planar_torques(self, q, v, forces, aux, base: list) -> list:
+        """The generalised forces base + the contact loads at (q, v) (nv floats) on a planar
+        chain with closed-form kinematics (:attr:`kinematics` not None), in floats: the
+        operations, in their order, of adding the loads to a torque array (root entries,
+        then the points off the root); base: nv floats [N, N m].  Keeps the contact part in
+        ``contact_tau`` and the points and origins in ``last_kinematics`` (for the exact
+        Jacobian at this (q, v)); aux receives (px, py, vt, f_t, f_n) per point."""
+        points, origin = self.last_kinematics = self.kinematics(q, v)
+        tc = [0.0] * self.nv if self.path_joints else None
+        q0, q1 = origin[1]
+        rx = ry = rz = 0.0
+        for (px, py, vx, vy), on_root, path in zip(points, self.on_root, self.planar_paths, strict=True):
+            ft, fn = forces(-py, -vy, vx)
+            aux.append((px, py, vx, ft, fn))
+            if on_root:
+                rx += ft
+                ry += fn
+                rz += (px - q0) * fn - (py - q1) * ft
+            else:
+                tc[0] += ft
+                tc[1] += fn
+                tc[2] += (px - q0) * fn - (py - q1) * ft
+                for vi, j in path:
+                    ox, oy = origin[j]
+                    tc[vi] += (px - ox) * fn - (py - oy) * ft
+        out = list(base)
+        out[0] += rx
+        out[1] += ry
+        out[2] += rz
+        if tc is None:
+            self.contact_tau[:] = 0.0
+            return out
+        self.contact_tau[:] = tc
+        return [a + b for a, b in zip(out, tc, strict=True)]
+
+
 class PlanarPoints:
     """Positions and velocities of the contact points, and the origins of the joints on their
     paths, in floats from (q, v) alone, for a planar chain: the root's world x, y and
@@ -148,12 +193,13 @@ class PlanarPoints:
         self.ok = self._agrees_with_pinocchio(model, contacts)
 
     def __call__(self, q: np.ndarray, v: np.ndarray):
-        """([(px, py, vx, vy)] per point [m, m/s], {joint: (ox, oy)} of the path joints)."""
+        """([(px, py, vx, vy)] per point [m, m/s], {joint: (ox, oy)} of the root (joint 1)
+        and the path joints [m])."""
         cos, sin = math.cos, math.sin
         qq, vv = q.tolist(), v.tolist()
         x, y, th = qq[0], qq[1], qq[2]
         frame = {1: (x, y, th, vv[0], vv[1], vv[2])}  # joint: origin, angle, origin velocity, rate
-        origins = {}
+        origins = {1: (x, y)}
         for j, parent, phi, tx, ty, iq, iv in self.joints:
             ox, oy, a, vx, vy, w = frame[parent]
             c, s = cos(a), sin(a)

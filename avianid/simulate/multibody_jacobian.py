@@ -71,133 +71,148 @@ class MultibodyJacobian:
         nv = dyn.nv
         self.nv = nv
         # per contact point: its frame and the rotations on its path (velocity indices and
-        # joint ids, root first); S: the coordinates a point's Jacobian can touch (x, y and
-        # the rotations on the paths), where the contact terms live
-        paths = []
+        # joint ids, root first), each with its position among the free coordinates U
+        # (None for a prescribed one: its column and row of the Jacobian are zero)
+        U = np.asarray(dyn.U, dtype=int)
+        at_u = {int(c): i for i, c in enumerate(U)}
+        self.points = []
         for fid, jid, _ in dyn.contacts:
             chain = []
             j = jid
             while j > 1:
                 chain.append((int(m.joints[j].idx_v), j))
                 j = int(m.parents[j])
-            paths.append((fid, [(2, 1)] + chain[::-1]))
-        S = sorted({0, 1} | {vi for _, path in paths for vi, _ in path})
-        col = {c: i for i, c in enumerate(S)}
-        self.n_s = len(S)
-        self.SS = np.ix_(S, S)
-        # (frame, [(column in S, velocity index, joint)])
-        self.points = [(fid, [(col[vi], vi, j) for vi, j in path]) for fid, path in paths]
-        U = np.asarray(dyn.U, dtype=int)
+            path = [(2, 1)] + chain[::-1]
+            self.points.append((fid, [(at_u.get(vi), vi, j) for vi, j in path]))
         self.U = U
-        self.n_u = len(U)
-        self.all_free = self.n_u == nv
-        self.U_free = np.ix_(U, np.concatenate((U, nv + U)))
+        n_u = len(U)
+        self.n_u = n_u
+        self.all_free = n_u == nv
+        self.free_states = np.concatenate((U, nv + U))
+        """The states whose rows and columns of the Jacobian can be nonzero: (q_U, v_U)."""
+        self.U_free = np.ix_(U, self.free_states)
         self.UU = np.ix_(U, U)
-        self.q_rows = (U, nv + U)
-        self.acc_q = np.ix_(nv + U, U)
-        self.acc_v = np.ix_(nv + U, nv + U)
-        self.identity = np.eye(nv)
+        # rows d q_U'/d(q_U, v_U) = [0 I], the rows of a_U below them
+        self.top = np.vstack((np.hstack((np.zeros((n_u, n_u)), np.eye(n_u))), np.zeros((n_u, 2 * n_u))))
+        self.unit_rows = np.eye(n_u).tolist()
+        self.zero_row = [0.0] * n_u
+        if U[:3].tolist() != [0, 1, 2]:
+            raise ValueError("the root's coordinates must be free")
         # the torque laws' slopes: constant over the run
-        self.dQ0 = np.zeros((nv, nv))
-        self.dV0 = np.zeros((nv, nv))
+        dQ0 = np.zeros((nv, nv))
+        dV0 = np.zeros((nv, nv))
         if dyn.driven_names:
-            self.dQ0[dyn.D_v, dyn.D_v] = -dyn.K
-            self.dV0[dyn.D_v, dyn.D_v] = -dyn.C
+            dQ0[dyn.D_v, dyn.D_v] = -dyn.K
+            dV0[dyn.D_v, dyn.D_v] = -dyn.C
         if dyn.passive_names:
-            self.dQ0[dyn.F_v, dyn.F_v] = -dyn.F_k
-            self.dV0[dyn.F_v, dyn.F_v] = -dyn.F_c
+            dQ0[dyn.F_v, dyn.F_v] = -dyn.F_k
+            dV0[dyn.F_v, dyn.F_v] = -dyn.F_c
+        self.B0 = np.hstack((dQ0, dV0))[self.U_free]
 
-    def __call__(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """d(v, a)/d(q, v) (2 nv, 2 nv) at the state (q, v) whose accelerations are a (after
-        the engine's evaluate(q, v, ...), whose data then hold the placements at q unless its
-        contact loads take them from the planar closed forms)."""
-        dyn = self.dyn
-        nv = self.nv
-        m, d = dyn.model, dyn.data
-        kinematics = dyn.loads.kinematics
-        if kinematics is not None:
-            points, origins = kinematics(q, v)
-        else:
-            oMi = d.oMi
+    def block(self, q: np.ndarray, v: np.ndarray, a: np.ndarray, aux=None) -> np.ndarray:
+        """d(v_U, a_U)/d(q_U, v_U) (2 n_u, 2 n_u) at the state (q, v) whose accelerations are
+        a, after the engine's evaluate(q, v, ...) (whose data then hold the placements at q,
+        or whose contact loads keep the planar closed forms' kinematics at q, v); aux: the
+        contact entries that evaluate appended (px, py, vt, f_t, f_n), if kept (their
+        forces are then not recomputed).  Every other row and column of the full Jacobian
+        is zero (:meth:`__call__`)."""
+        n_u = self.n_u
         dtq, dtv, M = pin.computeRNEADerivatives(self.chain, self.data, q, v, a)
-        B = np.empty((nv, 2 * nv))  # [d/dq | d/dv] of the generalised force balance
-        dQ, dV = B[:, :nv], B[:, nv:]
-        np.subtract(self.dQ0, dtq, out=dQ)
-        np.subtract(self.dV0, dtv, out=dV)
+        B = self.B0 - np.concatenate((dtq, dtv), axis=1)[self.U_free]
+        G = self._contact_rows(q, v, aux)
+        B += G[:, :n_u].T @ G[:, n_u:]  # rows U of [d tau_c/dq_U | d tau_c/dv_U]
+        J = self.top.copy()
+        J[n_u:] = self._dposv(M[self.UU], B, lower=0)[1]  # M: its upper triangle
+        return J
+
+    def _contact_rows(self, q, v, aux) -> np.ndarray:
+        """G (rows, 3 n_u) with [d tau_c/dq_U | d tau_c/dv_U] = G[:, :n_u]^T G[:, n_u:] on
+        the free coordinates: per point the rows [J_x | df_t/dq | df_t/dv] and
+        [J_y | df_n/dq | df_n/dv] of its Jacobian and of its force's slopes (with
+        df/dq = df/dp J_p + df/dv_p dv_p/dq, df/dv = df/dv_p J_p), then the rows [e_r | H_r | 0]
+        of the geometric term H summed over the points."""
+        dyn = self.dyn
+        loads = dyn.loads
+        kinematics = loads.kinematics
+        if kinematics is not None:
+            points, origins = loads.last_kinematics
+        else:
+            m, d = dyn.model, dyn.data
+            oMi = d.oMi
+            origins = {1: (float(q[0]), float(q[1]))}
+        n_u = self.n_u
+        n2 = 2 * n_u
+        H = [[0.0] * n_u for _ in range(n_u)]
+        flat = []
         law_d, law_f = self.derivatives, self.forces
-        # per contact point: rows x and y of J_p and of dv_p/dq, the slopes of its force and
-        # H (nv x nv), on floats; then d tau_c/dq = H + J^T (df/dp J + df/dv dv/dq) and
-        # d tau_c/dv = J^T df/dv J over all points at once
-        jxs, jys, dxs, dys, slopes = [], [], [], [], []
-        n_s = self.n_s
-        H = [[0.0] * n_s for _ in range(n_s)]
         vv = v.tolist()
         for i, (fid, path) in enumerate(self.points):
             if kinematics is not None:
-                px, py = points[i][0], points[i][1]
+                px, py, vx, vy = points[i]  # the point's velocity as the loads took it
             else:
                 px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
+                vx, vy = vv[0], vv[1]
             rx, ry, cols, w = [], [], [], []
             for c, vi, j in path:
-                if j == 1:
-                    ox, oy = float(q[0]), float(q[1])
-                elif kinematics is not None:
-                    ox, oy = origins[j]
-                else:
-                    ox, oy = oMi[j].translation[:2].tolist()
-                rx.append(px - ox)
-                ry.append(py - oy)
+                o = origins.get(j)
+                if o is None:
+                    o = origins[j] = tuple(oMi[j].translation[:2].tolist())
+                ax, ay = px - o[0], py - o[1]
+                rx.append(ax)
+                ry.append(ay)
                 cols.append(c)
                 w.append(vv[vi])
-            jx = [0.0] * n_s
-            jy = [0.0] * n_s
-            jx[0] = jy[1] = 1.0
-            vx, vy = vv[0], vv[1]
-            for c, ax, ay, wi in zip(cols, rx, ry, w, strict=True):
-                jx[c] = -ay
-                jy[c] = ax
-                vx -= wi * ay
-                vy += wi * ax
+                if kinematics is None:
+                    vx -= vv[vi] * ay
+                    vy += vv[vi] * ax
             pen, rate = -py, -vy
-            d_law = law_d(pen, rate, vx)  # d(f_t, f_n)/d(pen, rate, v_t)
-            ft, fn = law_f(pen, rate, vx)
-            # dv_p/dq_m = -sum_r w_r (p - o_later(r, m)); H[r, m] = -f . (p - o_later(r, m))
+            # d(f_t, f_n)/d(pen, rate, v_t), with pen = -py, rate = -vy, v_t = vx
+            t_pen, t_rate, t_vt, n_pen, n_rate, n_vt = law_d(pen, rate, vx)
+            if aux is not None:
+                ft, fn = aux[i][3], aux[i][4]
+            else:
+                ft, fn = law_f(pen, rate, vx)
+            gx = [0.0] * (3 * n_u)  # [J_x | df_t/dq | df_t/dv] on U
+            gy = [0.0] * (3 * n_u)  # [J_y | df_n/dq | df_n/dv]
+            gx[0] = gy[1] = 1.0  # x and y (U starts with the root's x, y, theta)
+            gx[n_u + 1], gy[n_u + 1] = -t_pen, -n_pen
+            gx[n2], gx[n2 + 1], gy[n2], gy[n2 + 1] = t_vt, -t_rate, n_vt, -n_rate
             k = len(cols)
-            dx = [0.0] * n_s
-            dy = [0.0] * n_s
             for b in range(k):
+                # dv_p/dq_b = -sum_r w_r (p - o_later(r, b)); H[r, b] = -f . (p - o_later(r, b))
+                cb = cols[b]
                 sx = sy = 0.0
                 for a_ in range(k):
                     L = a_ if a_ > b else b
                     sx += w[a_] * rx[L]
                     sy += w[a_] * ry[L]
-                    H[cols[a_]][cols[b]] -= ft * rx[L] + fn * ry[L]
-                dx[cols[b]] = -sx
-                dy[cols[b]] = -sy
-            jxs.append(jx)
-            jys.append(jy)
-            dxs.append(dx)
-            dys.append(dy)
-            slopes.append(d_law)
-        Jx, Jy, Dx, Dy = np.array(jxs), np.array(jys), np.array(dxs), np.array(dys)  # (points, S)
-        # columns: df_t/d(pen, rate, vt), df_n/d(...); pen = -py, rate = -vy, vt = vx
-        g = np.array(slopes)
-        t_pen, t_rate, t_vt, n_pen, n_rate, n_vt = (g[:, i:i + 1] for i in range(6))
-        Kt = -t_pen * Jy + t_vt * Dx - t_rate * Dy  # d f_t/dq
-        Kn = -n_pen * Jy + n_vt * Dx - n_rate * Dy  # d f_n/dq
-        SS = self.SS
-        dQ[SS] += np.array(H) + Jx.T @ Kt + Jy.T @ Kn
-        dV[SS] += Jx.T @ (t_vt * Jx - t_rate * Jy) + Jy.T @ (n_vt * Jx - n_rate * Jy)
-        J = np.zeros((2 * nv, 2 * nv))
+                    ca = cols[a_]
+                    if ca is not None and cb is not None:
+                        H[ca][cb] -= ft * rx[L] + fn * ry[L]
+                if cb is None:  # a prescribed rotation: no column
+                    continue
+                ax, ay = rx[b], ry[b]
+                gx[cb], gy[cb] = -ay, ax
+                gx[n_u + cb] = -t_pen * ax - t_vt * sx + t_rate * sy
+                gy[n_u + cb] = -n_pen * ax - n_vt * sx + n_rate * sy
+                gx[n2 + cb] = -t_vt * ay - t_rate * ax
+                gy[n2 + cb] = -n_vt * ay - n_rate * ax
+            flat += gx
+            flat += gy
+        for r in range(n_u):
+            flat += self.unit_rows[r]
+            flat += H[r]
+            flat += self.zero_row
+        return np.array(flat).reshape(-1, 3 * n_u)
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, a: np.ndarray, aux=None) -> np.ndarray:
+        """d(v, a)/d(q, v) (2 nv, 2 nv) (see :meth:`block`, whose entries it spreads)."""
+        Jb = self.block(q, v, a, aux)
         if self.all_free:
-            J[:nv, nv:] = self.identity
-            J[nv:] = self._dposv(M, B, lower=0)[1]  # M: its upper triangle
-            return J
-        X = self._dposv(M[self.UU], B[self.U_free], lower=0)[1]
-        n_u = self.n_u
-        J[self.q_rows] = 1.0
-        J[self.acc_q] = X[:, :n_u]
-        J[self.acc_v] = X[:, n_u:]
+            return Jb
+        nv = self.nv
+        J = np.zeros((2 * nv, 2 * nv))
+        J[np.ix_(self.free_states, self.free_states)] = Jb
         return J
 
 

@@ -78,12 +78,30 @@ class _MultibodyRun:
         another joint type or contact law)."""
         if self._jacobian is None:
             return None
+        f, (q, v, a, aux) = self._evaluated(s, ref)
+        return f, self._jacobian(q, v, a, aux)
+
+    @property
+    def free_states(self) -> np.ndarray | None:
+        """The states (q_U, v_U) of the free coordinates, the only rows and columns of the
+        exact Jacobian that can be nonzero (the engine overwrites the prescribed ones), or
+        None where there is no exact Jacobian."""
+        return None if self._jacobian is None else self._jacobian.free_states
+
+    def jacobian_block(self, s: np.ndarray, ref):
+        """(ds/dt, d(ds/dt)_K/ds_K) with K = :attr:`free_states`: :meth:`jacobian` without
+        its zero rows and columns."""
+        f, (q, v, a, aux) = self._evaluated(s, ref)
+        return f, self._jacobian.block(q, v, a, aux)
+
+    def _evaluated(self, s, ref):
         nv = self.nv
         q = s[:nv].copy()
         v = s[nv:].copy()
-        a = self.engine.evaluate(q, v, ref[0], ref[1], ref[2], self.forces, [])
+        aux = []
+        a = self.engine.evaluate(q, v, ref[0], ref[1], ref[2], self.forces, aux)
         self.mon.evaluations += 1
-        return np.concatenate((v, a)), self._jacobian(q, v, a)
+        return np.concatenate((v, a)), (q, v, a, aux)
 
     def deriv(self, s: np.ndarray, ref, aux=None) -> np.ndarray:
         """ds/dt (2 nv,) at state s; ref: (q_ref, v_ref, a_ref) of the motion then; aux, if

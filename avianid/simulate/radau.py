@@ -123,9 +123,16 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
         return with_aux(t, s)[1]
 
     exact = run.has_exact_jacobian
+    # the Newton systems on the free coordinates' states alone where the prescribed ones
+    # are states too (their rows and columns of the Jacobian are zero)
+    block = run.free_states if exact else None
+    if block is not None and len(block) == len(s0):
+        block = None
 
     def stage_jac(t, s):
         bd["jacobian"] += 1
+        if block is not None:
+            return run.jacobian_block(s, ref_at(t))
         return run.jacobian(s, ref_at(t))
 
     def jac(t, s):
@@ -162,7 +169,8 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
         options = dict(rtol=rtol, atol=atol, max_step=st.max_step_s, first_step=max(min(h0, t1 - t), 1e-12),
                        f0=f, fun_end=step_end, locate=locate, event_width=st.event_tolerance_s)
         if exact:
-            solver = RadauIIAStageJacobians(fun, stage_jac, t, s, t1, prefetch=prefetch, **options)
+            solver = RadauIIAStageJacobians(fun, stage_jac, t, s, t1, prefetch=prefetch, block=block,
+                                            **options)
         else:
             solver = RadauIIA(fun, jac, t, s, t1, **options)
         restart = False

@@ -144,6 +144,14 @@ class RadauIIA:
     def _solve(self, lu, b: np.ndarray) -> np.ndarray:
         return self._getrs(lu[0], lu[1], b)[0]
 
+    def _newton_solve(self, R: np.ndarray) -> np.ndarray:
+        """The Newton correction (3, n) for the residual R (3, n)."""
+        return self._solve(self.lu, R.ravel()).reshape(3, self.n)
+
+    def _filter(self, b: np.ndarray) -> np.ndarray:
+        """(gamma / h I - J)^-1 b: the error estimate's filter."""
+        return self._solve(self.lu_real, b)
+
     # -- one step -------------------------------------------------------------------------
 
     def _prepare(self, t: float, y: np.ndarray, h: float, Z0: np.ndarray):
@@ -174,7 +182,7 @@ class RadauIIA:
             if not np.all(np.isfinite(F)):
                 return False, k + 1, Z, F
             R = hA @ F - Z
-            dZ = self._solve(self.lu, R.ravel()).reshape(3, n)
+            dZ = self._newton_solve(R)
             dnorm = _rms(dZ / scale)
             if norm_old is not None and dnorm >= 0.99 * norm_old and norm_old <= self.newton_tol:
                 # a correction that grows after one below the tolerance: the force jumped
@@ -261,12 +269,12 @@ class RadauIIA:
                     continue
                 at_switch = ts is not None
             ZE = (E @ Z) / h
-            err = self._solve(self.lu_real, self.f + ZE)
+            err = self._filter(self.f + ZE)
             scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
             error_norm = _rms(err / scale)
             safety = 0.9 * (2 * NEWTON_MAX_ITERATIONS + 1) / (2 * NEWTON_MAX_ITERATIONS + n_iter)
             if rejected and error_norm > 1.0:
-                err = self._solve(self.lu_real, self._fun(t, y + err) + ZE)
+                err = self._filter(self._fun(t, y + err) + ZE)
                 error_norm = _rms(err / scale)
             if error_norm > 1.0:
                 h *= max(MIN_FACTOR, safety * error_norm ** -0.25)
@@ -337,36 +345,62 @@ class RadauIIAStageJacobians(RadauIIA):
 
     stage_jac(t, y) -> (fun(t, y), Jacobian there).  The error filter uses the first
     stage's Jacobian.
+
+    ``block`` (optional): the indices K of the states outside which every row and column of
+    the Jacobian is zero (states whose derivative depends on no state and which no
+    derivative depends on: the engine's prescribed coordinates); stage_jac then returns
+    the Jacobian's (K, K) block.  The Newton matrix and the filter are then the identity
+    (times 1 and gamma / h) outside K, so the factorisations and solves are on K alone:
+    the same corrections and error estimates as on the whole state, from a 3 |K| system.
     """
 
     REUSES_FACTORISATION = False
     INITIAL_JACOBIAN = False
     REFRESH_AT_ITERATE = True
 
-    def __init__(self, fun, stage_jac, *args, prefetch=None, **kwargs):
+    def __init__(self, fun, stage_jac, *args, prefetch=None, block=None, **kwargs):
         self.stage_jac = stage_jac
         self.prefetch = prefetch
+        self.block = None if block is None else np.asarray(block, dtype=int)
         super().__init__(fun, lambda t, y: stage_jac(t, y)[1], *args, **kwargs)
+        self.n_block = self.n if self.block is None else self.block.size
 
     def _prepare(self, t, y, h, Z0):
-        n = self.n
+        n, nb = self.n, self.n_block
         ts = t + C * h
         if self.prefetch is not None:
             self.prefetch(ts)
         F0 = np.empty((3, n))
-        Js = np.empty((3, n, n))
+        Js = np.empty((3, nb, nb))
         for j in range(3):
             self.n_fun += 1
             self.n_jac += 1
             F0[j], Js[j] = self.stage_jac(ts[j], y + Z0[j])
         # block (i, j) of the Newton matrix: -h A_ij J_j
-        M = (-h * A[:, None, :, None] * Js.transpose(1, 0, 2)[None]).reshape(3 * n, 3 * n)
-        M[np.diag_indices(3 * n)] += 1.0
+        M = (-h * A[:, None, :, None] * Js.transpose(1, 0, 2)[None]).reshape(3 * nb, 3 * nb)
+        M[np.diag_indices(3 * nb)] += 1.0
         self.lu = self._getrf(M, overwrite_a=1)[:2]
         self.J = Js[0]
         R = -self.J
-        R[np.diag_indices(n)] += GAMMA / h
+        R[np.diag_indices(nb)] += GAMMA / h
         self.lu_real = self._getrf(R, overwrite_a=1)[:2]
+        self.lu_h = h
         self.n_lu += 1
         self.current_jac = True
         return F0
+
+    def _newton_solve(self, R):
+        K = self.block
+        if K is None:
+            return super()._newton_solve(R)
+        dZ = R.copy()  # the identity outside K
+        dZ[:, K] = self._solve(self.lu, R[:, K].ravel()).reshape(3, K.size)
+        return dZ
+
+    def _filter(self, b):
+        K = self.block
+        if K is None:
+            return super()._filter(b)
+        err = b / (GAMMA / self.lu_h)
+        err[K] = self._solve(self.lu_real, b[K])
+        return err
