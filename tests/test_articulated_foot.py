@@ -308,3 +308,29 @@ def test_experiment_foot_runs_use_three_contacts(articulated, motion):
     )
     assert r.driven_joints == LEG_JOINTS and r.passive_joints == FOOT_JOINTS
     assert r.contact_names == THREE and r.tracking_error.shape == (len(r.t), 4)
+
+
+def test_newton_on_the_free_states_equals_newton_on_the_whole_state(articulated, motion, monkeypatch):
+    """The implicit run's Newton systems on the free coordinates' states alone (the
+    prescribed leg's states left out: their rows and columns of the Jacobian are zero)
+    against the same run on the whole state: the same evaluations and events, take-off
+    within 1e-9, trajectories within 1e-8 of their range."""
+    import importlib
+
+    run_module = importlib.import_module("avianid.simulate.multibody_run")
+
+    def go():
+        return simulate(articulated.model, motion, "firm", settings=SETTINGS, contact_frames=THREE,
+                        passive_joints=articulated_foot_joints())
+
+    reduced = go()
+    monkeypatch.setattr(run_module._MultibodyRun, "free_states", property(lambda self: None))
+    whole = go()
+    a, b = reduced.summary, whole.summary
+    assert a.dynamics_evaluations == b.dynamics_evaluations
+    assert [(e.kind, e.contact) for e in reduced.events] == [(e.kind, e.contact) for e in whole.events]
+    assert abs(a.take_off_speed_m_s / b.take_off_speed_m_s - 1) < 1e-9
+    assert abs(a.take_off_angle_deg - b.take_off_angle_deg) < 1e-9
+    assert reduced.q.shape == whole.q.shape
+    span = np.ptp(whole.q, axis=0) + 1e-12
+    assert np.max(np.abs(reduced.q - whole.q) / span) < 1e-8

@@ -164,3 +164,52 @@ def test_external_forces_fall_back_to_differences(birds):
     run, _, _ = _run(birds, "pd")
     run.engine.external_forces = lambda q, v: [pin.Force.Zero()] * run.engine.model.njoints
     assert analytic_jacobian(run.engine, run.law) is None
+
+
+def test_jacobian_block_is_the_free_states_block_of_central_differences(birds):
+    """The foot on prescribed legs: the block of the free coordinates' states (what the
+    implicit integrator's Newton systems use) within 1e-5 of central differences row by
+    row, equal to those rows and columns of the full Jacobian, and the differences' other
+    rows and columns exactly zero (the engine overwrites the prescribed states)."""
+    run, t0, s0 = _run(birds, "foot")
+    K = run.free_states
+    out = np.setdiff1d(np.arange(s0.size), K)
+    assert 0 < len(K) < s0.size and len(out) > 0
+    for s, ref in _states(run, t0, s0):
+        f, Jb = run.jacobian_block(s, ref)
+        np.testing.assert_allclose(f, run.deriv(s, ref), rtol=1e-14, atol=1e-12)
+        np.testing.assert_array_equal(run.jacobian(s, ref)[1][np.ix_(K, K)], Jb)
+        Jd = _central_differences(run, s, ref)
+        assert not np.any(Jd[out]) and not np.any(Jd[:, out])
+        for i, row in enumerate(K):
+            scale = np.max(np.abs(Jd[row]))
+            assert np.max(np.abs(Jb[i] - Jd[row, K])) <= 1e-5 * scale + 1e-9, row
+
+
+@pytest.mark.parametrize("case", ["pd", "foot"])
+def test_closed_form_path_equals_the_pinocchio_route(birds, case):
+    """The float path (planar closed-form kinematics, the foot's passive torques and contact
+    loads in floats) against the route through Pinocchio's kinematics and numpy torques:
+    state derivative, contact entries and exact Jacobian within 1e-12 (relative)."""
+    run, t0, s0 = _run(birds, case)
+    dyn = run.engine
+    assert dyn.loads.kinematics is not None
+    assert (dyn._float_torques is not None) == (case == "foot")
+    states = list(_states(run, t0, s0, seed=4))
+
+    def outputs():
+        res = []
+        for s, ref in states:
+            aux = []
+            f = run.deriv(s, ref, aux)
+            res.append((f, np.array(aux), run.jacobian(s, ref)[1]))
+        return res
+
+    fast = outputs()
+    dyn._float_torques = None
+    dyn.loads.kinematics = None
+    slow = outputs()
+    for (f1, a1, J1), (f2, a2, J2) in zip(fast, slow, strict=True):
+        np.testing.assert_allclose(f1, f2, rtol=1e-12, atol=1e-12 * np.max(np.abs(f2)))
+        np.testing.assert_allclose(a1, a2, rtol=1e-12, atol=1e-12 * np.max(np.abs(a2)))
+        np.testing.assert_allclose(J1, J2, rtol=1e-12, atol=1e-12 * np.max(np.abs(J2)))

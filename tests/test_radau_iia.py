@@ -170,3 +170,38 @@ def test_a_located_kink_is_met_not_straddled():
     assert abs(crossings[1] - (t_td + s)) < 1e-9
     _, n_plain, _ = _bouncing(False)
     assert n_located < n_plain
+
+
+def test_newton_on_a_block_equals_newton_on_the_whole_state():
+    """A stiff coupled pair (exact Jacobian) beside two states driven by time alone (zero
+    rows and columns of the Jacobian, as the multibody engine's prescribed coordinates):
+    the stepper told the block (factorisations and solves on the pair alone, identity
+    outside) takes the same steps, evaluations and values as on the whole state, to
+    1e-12 (only the order of the floating-point sums differs)."""
+    L = np.array([[-2.0, 1.0], [1.0, -1e5]])
+
+    def f(t, y):  # states (u0, p0, u1, p1): u coupled and stiff, p driven by time
+        du = L @ y[[0, 2]] + np.array([math.sin(t), 0.0])
+        return np.array([du[0], math.cos(3 * t), du[1], math.sin(t)])
+
+    def full(t, y):
+        J = np.zeros((4, 4))
+        J[np.ix_([0, 2], [0, 2])] = L
+        return f(t, y), J
+
+    def block(t, y):
+        return f(t, y), L.copy()
+
+    y0 = np.array([1.0, 0.3, -0.5, 2.0])
+    runs = []
+    for jac, kw in ((full, {}), (block, {"block": [0, 2]})):
+        s = RadauIIAStageJacobians(f, jac, 0.0, y0, 2.0, rtol=1e-8, atol=1e-10, max_step=0.5,
+                                   first_step=1e-6, **kw)
+        runs.append((_integrate(s), s.y.copy(), s.n_fun, s.n_rejected))
+    (steps_a, y_a, nf_a, nr_a), (steps_b, y_b, nf_b, nr_b) = runs
+    assert (nf_a, nr_a, len(steps_a)) == (nf_b, nr_b, len(steps_b))
+    np.testing.assert_allclose(np.array(steps_b), np.array(steps_a), rtol=1e-12, atol=0)
+    np.testing.assert_allclose(y_b, y_a, rtol=1e-12, atol=1e-14)
+    # and both are right: the time-driven states are the integrals of their forcing
+    assert abs(y_b[1] - (0.3 + math.sin(6.0) / 3)) < 1e-7
+    assert abs(y_b[3] - (2.0 + 1 - math.cos(2.0))) < 1e-7
