@@ -334,3 +334,39 @@ def test_newton_on_the_free_states_equals_newton_on_the_whole_state(articulated,
     assert reduced.q.shape == whole.q.shape
     span = np.ptp(whole.q, axis=0) + 1e-12
     assert np.max(np.abs(reduced.q - whole.q) / span) < 1e-8
+
+
+def test_output_samples_at_once_equal_the_per_sample_pass(articulated, motion, monkeypatch):
+    """The output pass of the float path (torque laws and contact loads on all samples at
+    once, one stacked solve, torques from the mass matrix) against one engine evaluation
+    per sample: every series within 1e-11 of its largest magnitude, the summary within
+    1e-12."""
+    import importlib
+
+    run_module = importlib.import_module("avianid.simulate.multibody_run")
+    calls = []
+    at_once = run_module._MultibodyRun._samples_at_once
+
+    def counted(self, *args):
+        calls.append(1)
+        return at_once(self, *args)
+
+    def go():
+        return simulate(articulated.model, motion, "firm", settings=SETTINGS, contact_frames=THREE,
+                        passive_joints=articulated_foot_joints())
+
+    monkeypatch.setattr(run_module._MultibodyRun, "_samples_at_once", counted)
+    fast = go()
+    assert calls == [1]
+    monkeypatch.setattr(run_module._MultibodyRun, "_samples_at_once", run_module._MultibodyRun._samples)
+    slow = go()
+    for name in ("q", "v", "root_acceleration", "contact_position", "contact_force", "grf",
+                 "com_position", "com_velocity", "joint_torque", "cop_x"):
+        a, b = np.asarray(getattr(fast, name)), np.asarray(getattr(slow, name))
+        assert a.shape == b.shape, name
+        ok = np.isfinite(b)
+        assert np.array_equal(ok, np.isfinite(a)), name
+        assert np.max(np.abs(a[ok] - b[ok])) <= 1e-11 * max(np.max(np.abs(b[ok])), 1e-300), name
+    assert fast.summary.take_off_speed_m_s == pytest.approx(slow.summary.take_off_speed_m_s, rel=1e-12)
+    assert fast.summary.take_off_angle_deg == pytest.approx(slow.summary.take_off_angle_deg, abs=1e-10)
+    assert [e.kind for e in fast.events] == [e.kind for e in slow.events]

@@ -121,6 +121,38 @@ class ContactLoads:
         ``contact_tau`` and the points and origins in ``last_kinematics`` (for the exact
         Jacobian at this (q, v)); aux receives (px, py, vt, f_t, f_n) per point."""
         points, origin = self.last_kinematics = self.kinematics(q, v)
+        rx, ry, rz, tc = self._planar_sums(points, origin, forces, aux)
+        out = list(base)
+        out[0] += rx
+        out[1] += ry
+        out[2] += rz
+        if tc is None:
+            self.contact_tau[:] = 0.0
+            return out
+        self.contact_tau[:] = tc
+        return [a + b for a, b in zip(out, tc, strict=True)]
+
+    def planar_torques_arrays(self, Q: np.ndarray, V: np.ndarray, forces, base: np.ndarray):
+        """:meth:`planar_torques` at n states at once, (Q, V) (n, nv) each, base (n, nv):
+        (generalised forces (n, nv), their contact part (n, nv), per point (px, py, vt,
+        f_t, f_n) arrays (n,) each)."""
+        points, origin = self.kinematics.arrays(Q, V)
+        aux = []
+        rx, ry, rz, tc = self._planar_sums(points, origin, forces, aux)
+        tau = base.copy()
+        tau[:, 0] += rx
+        tau[:, 1] += ry
+        tau[:, 2] += rz
+        contact = np.zeros_like(tau)
+        for i, x in enumerate(tc or ()):
+            contact[:, i] = x
+        tau += contact
+        return tau, contact, aux
+
+    def _planar_sums(self, points, origin, forces, aux):
+        """(root x, y, theta generalised forces of the points on the root, the generalised
+        forces of the points off it (nv entries) or None) from the points' kinematics and
+        the joints' origins; floats or arrays alike."""
         tc = [0.0] * self.nv if self.path_joints else None
         q0, q1 = origin[1]
         rx = ry = rz = 0.0
@@ -138,15 +170,7 @@ class ContactLoads:
                 for vi, j in path:
                     ox, oy = origin[j]
                     tc[vi] += (px - ox) * fn - (py - oy) * ft
-        out = list(base)
-        out[0] += rx
-        out[1] += ry
-        out[2] += rz
-        if tc is None:
-            self.contact_tau[:] = 0.0
-            return out
-        self.contact_tau[:] = tc
-        return [a + b for a, b in zip(out, tc, strict=True)]
+        return rx, ry, rz, tc
 
 
 class PlanarPoints:
@@ -195,8 +219,13 @@ class PlanarPoints:
     def __call__(self, q: np.ndarray, v: np.ndarray):
         """([(px, py, vx, vy)] per point [m, m/s], {joint: (ox, oy)} of the root (joint 1)
         and the path joints [m])."""
-        cos, sin = math.cos, math.sin
-        qq, vv = q.tolist(), v.tolist()
+        return self._closed_forms(q.tolist(), v.tolist(), math.cos, math.sin)
+
+    def arrays(self, Q: np.ndarray, V: np.ndarray):
+        """:meth:`__call__` at n states (Q, V) (n, nv) each: the same entries as arrays (n,)."""
+        return self._closed_forms(Q.T, V.T, np.cos, np.sin)
+
+    def _closed_forms(self, qq, vv, cos, sin):
         x, y, th = qq[0], qq[1], qq[2]
         frame = {1: (x, y, th, vv[0], vv[1], vv[2])}  # joint: origin, angle, origin velocity, rate
         origins = {1: (x, y)}

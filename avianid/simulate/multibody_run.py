@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..conventions import ROOT_COORDINATES, G
-from ..dynamics.actuation import tracking_error_summary
+from ..dynamics.actuation import passive_torque, tracking_error_summary
 from ..dynamics.contact import ContactLaw
 from .events_root import switch_parameters
 from .monitor import start_run
@@ -36,6 +36,8 @@ class _MultibodyRun:
         self._jacobian = analytic_jacobian(dyn, law)
         self.switch_law = switch_parameters(law)
         self.switch_data = dyn.model.createData()
+        self.vectorised_output = dyn._float_torques is not None and dyn.external_forces is None
+        """Whether :meth:`result` takes the output samples at once (:meth:`_samples_at_once`)."""
 
     def switch_values(self, s: np.ndarray, ref) -> list[float] | None:
         """[g_pen, g_load] per contact point at state s (the motion's ref then), whose signs
@@ -163,24 +165,17 @@ class _MultibodyRun:
         rate = pin.getFrameVelocity(m, d, dyn.body_id, pin.LOCAL_WORLD_ALIGNED).angular[2]
         return com, vcom, math.atan2(R[1, 0], R[0, 0]), float(rate)
 
-    def result(self, t0: float, s0, rear: int, front: int, wall0: float):
+    def _samples(self, S, QR, VR, AR):
+        """(q, v, root accelerations, contact positions (n, nc, 2), contact forces, joint
+        torques, external force) at the output states S (n, 2 nv) with the motion's
+        (QR, VR, AR) then, one evaluation each."""
         dyn = self.engine
-        nv = self.nv
-        t_out = np.array(self.mon.out_t)
-        S = np.array(self.mon.out_s, dtype=float).reshape(-1, 2 * nv)
-        keep = np.concatenate([[True], np.diff(t_out) > 0])
-        t_out, S = t_out[keep], S[keep]
-        n = len(t_out)
-        QR, VR, AR = dyn.reference(t_out)
-        nc = self.nc
+        nv, n, nc = self.nv, len(S), self.nc
         q_all = np.empty((n, nv))
         v_all = np.empty((n, nv))
         root_acc = np.empty((n, 3))
         pos = np.empty((n, nc, 2))
         force = np.empty((n, nc, 2))
-        com = np.empty((n, 2))
-        com_v = np.empty((n, 2))
-        body = np.empty(n)
         torque = np.empty((n, nv - 3))
         external = np.zeros((n, 2))
         for k in range(n):
@@ -195,7 +190,58 @@ class _MultibodyRun:
             for i, (px, py, _, ft, fn) in enumerate(aux):
                 pos[k, i] = (px, py)
                 force[k, i] = (ft, fn)
-            com[k], com_v[k], body[k], _ = self._kinematics_at(q, v)
+        return q_all, v_all, root_acc, pos, force, torque, external
+
+    def _samples_at_once(self, S, QR, VR, AR):
+        """:meth:`_samples` for the engine's float path (passive joints on prescribed ones,
+        planar closed forms, no external forces): the torque laws and contact loads on all
+        samples at once, then per sample only RNEA and CRBA; the free accelerations from one
+        stacked solve, the joint torques rnea(q, v, a) = rnea(q, v, a_P) + M[:, U] a_U."""
+        dyn = self.engine
+        m, d = dyn.model, dyn.data
+        nv, n = self.nv, len(S)
+        Q = S[:, :nv].copy()
+        V = S[:, nv:].copy()
+        Q[:, dyn._P_v] = QR[:, dyn._P_r]
+        V[:, dyn._P_v] = VR[:, dyn._P_r]
+        base = np.zeros((n, nv))
+        F = dyn._F_v
+        base[:, F] = passive_torque(Q[:, F], V[:, F], dyn.F_k, dyn.F_c, dyn.F_rest)
+        tau, contact, aux = dyn.loads.planar_torques_arrays(Q, V, self.forces, base)
+        A = np.zeros((n, nv))
+        A[:, dyn._P_v] = AR[:, dyn._P_r]
+        R = np.empty((n, nv))
+        M = np.empty((n, nv, nv))
+        for k in range(n):
+            R[k] = pin.rnea(m, d, Q[k], V[k], A[k], dyn.fext)
+            M[k] = pin.crba(m, d, Q[k])
+        M = np.triu(M) + np.swapaxes(np.triu(M, 1), 1, 2)  # crba fills the upper triangle
+        U = dyn.U
+        MU = M[:, U][:, :, U]
+        A[:, U] = np.linalg.solve(MU, (tau - R)[:, U, None])[:, :, 0]
+        torque = (R + np.einsum("kij,kj->ki", M[:, :, U], A[:, U]) - contact)[:, 3:]
+        pos = np.stack([np.stack((px, py), axis=-1) for px, py, _, _, _ in aux], axis=1)
+        force = np.stack([np.stack((ft, fn), axis=-1) for _, _, _, ft, fn in aux], axis=1)
+        return Q, V, A[:, :3].copy(), pos, force, torque, np.zeros((n, 2))
+
+    def result(self, t0: float, s0, rear: int, front: int, wall0: float):
+        dyn = self.engine
+        nv = self.nv
+        t_out = np.array(self.mon.out_t)
+        S = np.array(self.mon.out_s, dtype=float).reshape(-1, 2 * nv)
+        keep = np.concatenate([[True], np.diff(t_out) > 0])
+        t_out, S = t_out[keep], S[keep]
+        n = len(t_out)
+        QR, VR, AR = dyn.reference(t_out)
+        if self.vectorised_output:
+            q_all, v_all, root_acc, pos, force, torque, external = self._samples_at_once(S, QR, VR, AR)
+        else:
+            q_all, v_all, root_acc, pos, force, torque, external = self._samples(S, QR, VR, AR)
+        com = np.empty((n, 2))
+        com_v = np.empty((n, 2))
+        body = np.empty(n)
+        for k in range(n):
+            com[k], com_v[k], body[k], _ = self._kinematics_at(q_all[k], v_all[k])
         grf, moment, cop, ang = ground_wrench(pos, force, dyn.mass, self.settings.min_force_over_weight)
         com_a = (grf + external) / dyn.mass + np.array([0.0, -G])
         series = dict(
