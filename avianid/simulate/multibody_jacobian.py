@@ -84,6 +84,13 @@ class MultibodyJacobian:
                 j = int(m.parents[j])
             path = [(2, 1)] + chain[::-1]
             self.points.append((fid, [(at_u.get(vi), vi, j) for vi, j in path]))
+        # per point, per free rotation b on its path: (b, its column, [(r, later of r and b,
+        # column of r)] over the rotations r on the path) for dv_p/dq_b and H
+        self.pairs = []
+        for _, path in self.points:
+            cols = [c for c, _, _ in path]
+            self.pairs.append([(b, cb, [(a_, max(a_, b), cols[a_]) for a_ in range(len(path))])
+                               for b, cb in enumerate(cols) if cb is not None])
         self.U = U
         n_u = len(U)
         self.n_u = n_u
@@ -134,37 +141,32 @@ class MultibodyJacobian:
         dyn = self.dyn
         loads = dyn.loads
         kinematics = loads.kinematics
+        vv = v.tolist()
         if kinematics is not None:
-            points, origins = loads.last_kinematics
+            points, origins = loads.last_kinematics  # velocities as the loads took them
         else:
             m, d = dyn.model, dyn.data
-            oMi = d.oMi
-            origins = {1: (float(q[0]), float(q[1]))}
+            origins = {j: tuple(d.oMi[j].translation[:2].tolist()) for _, path in self.points
+                       for _, _, j in path[1:]}
+            origins[1] = (float(q[0]), float(q[1]))
+            points = []
+            for fid, path in self.points:
+                px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
+                vx, vy = vv[0], vv[1]
+                for _, vi, j in path:
+                    vx -= vv[vi] * (py - origins[j][1])
+                    vy += vv[vi] * (px - origins[j][0])
+                points.append((px, py, vx, vy))
         n_u = self.n_u
-        n2 = 2 * n_u
+        n1, n2 = n_u + 1, 2 * n_u
         H = [[0.0] * n_u for _ in range(n_u)]
         flat = []
         law_d, law_f = self.derivatives, self.forces
-        vv = v.tolist()
-        for i, (fid, path) in enumerate(self.points):
-            if kinematics is not None:
-                px, py, vx, vy = points[i]  # the point's velocity as the loads took it
-            else:
-                px, py = pin.updateFramePlacement(m, d, fid).translation[:2].tolist()
-                vx, vy = vv[0], vv[1]
-            rx, ry, cols, w = [], [], [], []
-            for c, vi, j in path:
-                o = origins.get(j)
-                if o is None:
-                    o = origins[j] = tuple(oMi[j].translation[:2].tolist())
-                ax, ay = px - o[0], py - o[1]
-                rx.append(ax)
-                ry.append(ay)
-                cols.append(c)
-                w.append(vv[vi])
-                if kinematics is None:
-                    vx -= vv[vi] * ay
-                    vy += vv[vi] * ax
+        for i, (_, path) in enumerate(self.points):
+            px, py, vx, vy = points[i]
+            rx = [px - origins[j][0] for _, _, j in path]
+            ry = [py - origins[j][1] for _, _, j in path]
+            w = [vv[vi] for _, vi, _ in path]
             pen, rate = -py, -vy
             # d(f_t, f_n)/d(pen, rate, v_t), with pen = -py, rate = -vy, v_t = vx
             t_pen, t_rate, t_vt, n_pen, n_rate, n_vt = law_d(pen, rate, vx)
@@ -175,22 +177,17 @@ class MultibodyJacobian:
             gx = [0.0] * (3 * n_u)  # [J_x | df_t/dq | df_t/dv] on U
             gy = [0.0] * (3 * n_u)  # [J_y | df_n/dq | df_n/dv]
             gx[0] = gy[1] = 1.0  # x and y (U starts with the root's x, y, theta)
-            gx[n_u + 1], gy[n_u + 1] = -t_pen, -n_pen
+            gx[n1], gy[n1] = -t_pen, -n_pen
             gx[n2], gx[n2 + 1], gy[n2], gy[n2 + 1] = t_vt, -t_rate, n_vt, -n_rate
-            k = len(cols)
-            for b in range(k):
-                # dv_p/dq_b = -sum_r w_r (p - o_later(r, b)); H[r, b] = -f . (p - o_later(r, b))
-                cb = cols[b]
+            # dv_p/dq_b = -sum_r w_r (p - o_later(r, b)); H[r, b] = -f . (p - o_later(r, b))
+            g = [ft * x + fn * y for x, y in zip(rx, ry, strict=True)]
+            for b, cb, pairs in self.pairs[i]:
                 sx = sy = 0.0
-                for a_ in range(k):
-                    L = a_ if a_ > b else b
+                for a_, L, ca in pairs:
                     sx += w[a_] * rx[L]
                     sy += w[a_] * ry[L]
-                    ca = cols[a_]
-                    if ca is not None and cb is not None:
-                        H[ca][cb] -= ft * rx[L] + fn * ry[L]
-                if cb is None:  # a prescribed rotation: no column
-                    continue
+                    if ca is not None:
+                        H[ca][cb] -= g[L]
                 ax, ay = rx[b], ry[b]
                 gx[cb], gy[cb] = -ay, ax
                 gx[n_u + cb] = -t_pen * ax - t_vt * sx + t_rate * sy

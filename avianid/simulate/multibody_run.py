@@ -113,10 +113,7 @@ class _MultibodyRun:
         v = s[nv:].copy()
         a = self.engine.evaluate(q, v, ref[0], ref[1], ref[2], self.forces, [] if aux is None else aux)
         self.mon.evaluations += 1
-        out = np.empty(2 * nv)
-        out[:nv] = v
-        out[nv:] = a
-        return out
+        return np.concatenate((v, a))
 
     # -- what switching and the integrators use --------------------------------------
 

@@ -45,6 +45,8 @@ _POWERS = np.vander(C, 4, increasing=True)[:, 1:]  # c_i^k, k = 1..3
 DENSE = np.linalg.inv(_POWERS)
 """Stage increments -> coefficients of theta^1..theta^3 of the collocation polynomial."""
 
+_A4 = A[:, None, :, None]  # A_ij broadcast over the (row, column) of the blocks
+
 NEWTON_MAX_ITERATIONS = 6
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
@@ -179,7 +181,7 @@ class RadauIIA:
             else:
                 for i in range(3):
                     F[i] = fun(ts[i], y + Z[i])
-            if not np.all(np.isfinite(F)):
+            if not np.isfinite(F).all():
                 return False, k + 1, Z, F
             R = hA @ F - Z
             dZ = self._newton_solve(R)
@@ -377,12 +379,12 @@ class RadauIIAStageJacobians(RadauIIA):
             self.n_jac += 1
             F0[j], Js[j] = self.stage_jac(ts[j], y + Z0[j])
         # block (i, j) of the Newton matrix: -h A_ij J_j
-        M = (-h * A[:, None, :, None] * Js.transpose(1, 0, 2)[None]).reshape(3 * nb, 3 * nb)
-        M[np.diag_indices(3 * nb)] += 1.0
+        M = (_A4 * -h * Js.transpose(1, 0, 2)[None]).reshape(3 * nb, 3 * nb)
+        M.flat[:: 3 * nb + 1] += 1.0  # the diagonal
         self.lu = self._getrf(M, overwrite_a=1)[:2]
         self.J = Js[0]
         R = -self.J
-        R[np.diag_indices(nb)] += GAMMA / h
+        R.flat[:: nb + 1] += GAMMA / h
         self.lu_real = self._getrf(R, overwrite_a=1)[:2]
         self.lu_h = h
         self.n_lu += 1
