@@ -56,27 +56,19 @@ class ContactLoads:
             return
         lwa = pin.LOCAL_WORLD_ALIGNED
         acc = {}
-        fast = False
         planar = planar and self.planar_paths is not None
         oMi = data.oMi
         tc = None
-        if fast:
-            points, origin = self.kinematics(q, v)
-            if self.path_joints:
-                tc = [0.0] * self.nv
-        elif planar and self.path_joints:
+        if planar and self.path_joints:
             # the origins of the joints on the paths (all points share them), as floats
             origin = {j: oMi[j].translation[:2].tolist() for j in self.path_joints}
             tc = [0.0] * self.nv
         q0, q1 = float(q[0]), float(q[1])
         rx = ry = rz = 0.0  # the root's generalised forces from the points on it
         for i, (fid, jid, on_root) in enumerate(self.contacts):
-            if fast:
-                px, py, vx, vy = points[i]
-            else:
-                # updateFramePlacement returns the placement it wrote: indexing oMf costs more
-                px, py = pin.updateFramePlacement(model, data, fid).translation[:2].tolist()
-                vx, vy = pin.getFrameVelocity(model, data, fid, lwa).linear[:2].tolist()
+            # updateFramePlacement returns the placement it wrote: indexing oMf costs more
+            px, py = pin.updateFramePlacement(model, data, fid).translation[:2].tolist()
+            vx, vy = pin.getFrameVelocity(model, data, fid, lwa).linear[:2].tolist()
             ft, fn = forces(-py, -vy, vx)
             aux.append((px, py, vx, ft, fn))
             if on_root:
@@ -107,7 +99,6 @@ class ContactLoads:
             fx, fy, mz = acc[jid]
             world = pin.Force(np.array([fx, fy, 0.0]), np.array([0.0, 0.0, mz]))
             fext[jid] = oMi[jid].actInv(world)
-
 
     def _planar(self, q, v, forces, aux, tau) -> None:
         """:meth:`__call__` on a planar chain from the closed-form kinematics."""
