@@ -51,8 +51,8 @@ class _MultibodyRun:
         q = s[:nv].copy()
         v = s[nv:].copy()
         if dyn.has_prescribed:
-            q[dyn.P_v] = ref[0][dyn.P_r]
-            v[dyn.P_v] = ref[1][dyn.P_r]
+            q[dyn._P_v] = ref[0][dyn._P_r]
+            v[dyn._P_v] = ref[1][dyn._P_r]
         k, c = self.switch_law
         out = []
         if dyn.loads.kinematics is not None:  # closed forms on a planar chain

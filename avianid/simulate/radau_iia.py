@@ -366,6 +366,8 @@ class RadauIIAStageJacobians(RadauIIA):
         self.block = None if block is None else np.asarray(block, dtype=int)
         super().__init__(fun, lambda t, y: stage_jac(t, y)[1], *args, **kwargs)
         self.n_block = self.n if self.block is None else self.block.size
+        if self.block is not None:  # K in each stage's row of a (3, n) array, flat
+            self._stage_block = (np.arange(3)[:, None] * self.n + self.block).ravel()
 
     def _prepare(self, t, y, h, Z0):
         n, nb = self.n, self.n_block
@@ -396,7 +398,7 @@ class RadauIIAStageJacobians(RadauIIA):
         if K is None:
             return super()._newton_solve(R)
         dZ = R.copy()  # the identity outside K
-        dZ[:, K] = self._solve(self.lu, R[:, K].ravel()).reshape(3, K.size)
+        dZ.put(self._stage_block, self._solve(self.lu, R.take(self._stage_block)))
         return dZ
 
     def _filter(self, b):
@@ -404,5 +406,5 @@ class RadauIIAStageJacobians(RadauIIA):
         if K is None:
             return super()._filter(b)
         err = b / (GAMMA / self.lu_h)
-        err[K] = self._solve(self.lu_real, b[K])
+        err.put(K, self._solve(self.lu_real, b.take(K)))
         return err
