@@ -15,7 +15,10 @@ world force are closed forms in the joint origins o_r: column r of J_p is
 ``z x (p - o_r)``, ``dv_p/dq_m = -sum_r v_r (p - o_later(r, m))`` and
 ``H_p[r, m] = -f . (p - o_later(r, m))`` over the rotations r, m on the path to p.
 Prescribed coordinates are not states of the dynamics (the engine overwrites them), so
-their columns and rows are zero.
+their columns and rows are zero: :meth:`MultibodyJacobian.block` gives the rest, the
+Jacobian over the free coordinates' states (q_U, v_U).  The contact terms are summed in
+floats per point as rows of the point's Jacobian and of its force's slopes (then one
+matrix product), which for a few points on short paths costs less than arrays would.
 
 The RNEA derivatives are taken on a copy of the model whose planar root is a chain of
 three joints (PX, PY, RZ, the first two massless): the same coordinates, velocities and

@@ -5,7 +5,9 @@ The free foot is light and sits on ground springs and dampers sized for the whol
 and the friction damper is stiff: eigenvalues reach 1e5-1e6 /s, which no explicit method
 crosses in reasonable time.  The Newton matrix uses the exact Jacobian at each stage
 (:mod:`avianid.simulate.multibody_jacobian`; forward differences where that does not
-apply, with external forces, and then one Jacobian per step, reused).  Contact switches
+apply, with external forces, and then one Jacobian per step, reused); where some joints
+are prescribed, the Newton systems are those of the free coordinates' states alone (the
+prescribed states' rows and columns of the Jacobian are zero: the same iterates).  Contact switches
 are the sign changes of the penetration and the unclamped normal force of each point
 (:mod:`avianid.simulate.events_root`, from the kinematics alone): a trial step in which
 one changes sign is redone to end just past it before its error test (or, when the
