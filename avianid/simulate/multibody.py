@@ -9,8 +9,10 @@ links, or, when some joints stay prescribed, the partition
 generalised forces for points on the root link and as external forces on their parent
 joint otherwise.  Free joints of massless segments get a small rotor inertia
 (``model.armature``, on a copy of the model).  The state is the full (q, v); prescribed
-entries are overwritten from the motion at every evaluation and left out of the error
-control.
+entries are overwritten from the motion at every evaluation.  Radau's Newton systems are
+solved on the free states alone (the prescribed states' rows are the identity there), but
+the prescribed states' quadrature error still enters its error norm, so they share in
+choosing the steps.
 
 The light foot on ground dampers sized for the whole bird makes these runs stiff
 (eigenvalues to ~3e6 /s for the guinea fowl with massless legs): "adaptive" is then
