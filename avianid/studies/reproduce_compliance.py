@@ -13,21 +13,76 @@ COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD = (4000.0, 40.0, 4.0)
 COMPLIANCE_PD_GAINS_N_M_PER_RAD = (1e2, 1e3, 3e3, 1e4, 1e5, 1e6)
 
 
-def compliance_pd():
-    """The PD convergence study of the compliance rows."""
+def compliance_pd(gains_n_m_per_rad=COMPLIANCE_PD_GAINS_N_M_PER_RAD):
+    """The PD convergence study of the compliance rows (``gains_n_m_per_rad``: a part of
+    the gains, see :func:`compliance_pd_parts`)."""
     from .joint_compliance import pd_convergence_study
 
-    return pd_convergence_study(DEFAULT_TRIALS["ground"], gains_n_m_per_rad=COMPLIANCE_PD_GAINS_N_M_PER_RAD,
+    return pd_convergence_study(DEFAULT_TRIALS["ground"], gains_n_m_per_rad=gains_n_m_per_rad,
                                 feedforward=(False,))
 
 
-def compliance_experiment():
-    """The joint-compliance experiment (series-elastic joints, articulated foot) of the rows."""
+def compliance_pd_parts() -> list[tuple[float, ...]]:
+    """The PD study cut into one task per gain (:func:`compliance_pd`'s argument each), so
+    that a pool can share them out; :func:`merge_compliance_pd` puts them together."""
+    return [(k,) for k in sorted(COMPLIANCE_PD_GAINS_N_M_PER_RAD)]
+
+
+def merge_compliance_pd(parts: list[dict]) -> dict:
+    """The PD study of :func:`compliance_pd` from its parts (:func:`compliance_pd_parts`,
+    in that order): the same reference run in each, the rows in gain order, the
+    convergence verdicts taken again over all rows (as the study takes them)."""
+    from .joint_compliance import within_paper_figures_from
+
+    doc = {**parts[0], "runs": [e for p in parts for e in p["runs"]]}
+    rows = doc["runs"]
+    ok = [e for e in rows if "take_off_speed_change_percent" in e]
+    dv = [abs(e["take_off_speed_change_percent"]) for e in ok]
+    da = [abs(e["take_off_angle_change_deg"]) for e in ok]
+    doc["monotonic"] = {"pd": bool(len(ok) == len(rows)
+                                   and all(b < a for a, b in zip(dv, dv[1:], strict=False))
+                                   and all(b < a for a, b in zip(da, da[1:], strict=False)))}
+    doc["within_paper_figures_from_n_m_per_rad"] = {"pd": within_paper_figures_from(rows)}
+    return doc
+
+
+def compliance_experiment(part: dict | None = None):
+    """The joint-compliance experiment (series-elastic joints, articulated foot) of the
+    rows; ``part``: the keywords of one of :func:`compliance_experiment_parts` (None: the
+    whole experiment)."""
     from .joint_compliance import joint_compliance_experiment
 
-    return joint_compliance_experiment(DEFAULT_TRIALS["ground"],
-                                       joint_stiffness_over_mgl=COMPLIANCE_JOINT_STIFFNESS_OVER_MGL,
-                                       foot_stiffness_n_m_per_rad=COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD)
+    kw = dict(joint_stiffness_over_mgl=COMPLIANCE_JOINT_STIFFNESS_OVER_MGL,
+              foot_stiffness_n_m_per_rad=COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD)
+    return joint_compliance_experiment(DEFAULT_TRIALS["ground"], **{**kw, **(part or {})})
+
+
+def compliance_experiment_parts() -> list[dict]:
+    """The experiment cut into one task per compliant run (each part repeats the rigid
+    reference run, a fraction of a compliant one), in the experiment's order: the spring
+    variants, stiff to soft, then the articulated foot, stiff to soft."""
+    from .joint_compliance import SPRING_VARIANTS
+
+    joints = [dict(spring_variants=(v,), joint_stiffness_over_mgl=(k,), foot_stiffness_n_m_per_rad=())
+              for v in SPRING_VARIANTS
+              for k in sorted(COMPLIANCE_JOINT_STIFFNESS_OVER_MGL, reverse=True)]
+    feet = [dict(joint_stiffness_over_mgl=(), foot_stiffness_n_m_per_rad=(k,))
+            for k in sorted(COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD, reverse=True)]
+    return joints + feet
+
+
+def merge_compliance_experiment(parts: list[dict]) -> dict:
+    """The experiment of :func:`compliance_experiment` from its parts
+    (:func:`compliance_experiment_parts`, in that order): the entries in the parts' order,
+    the inputs of the whole experiment and its findings taken again over all entries."""
+    from .joint_compliance import SPRING_VARIANTS, summarise_findings
+
+    doc = {**parts[0],
+           "inputs": {**parts[0]["inputs"], "spring_variants": list(SPRING_VARIANTS)},
+           "joint_compliance": [e for p in parts for e in p["joint_compliance"]],
+           "articulated_foot": [e for p in parts for e in p["articulated_foot"]]}
+    doc["findings"] = summarise_findings(doc)
+    return doc
 
 
 def compliance_rows(rep: Reproduction, pd: dict | None = None, doc: dict | None = None):

@@ -2,8 +2,9 @@
 
 The reproduction's work is dozens of independent simulations: the three paper runs, the
 step-halving and inertial-variant runs, the kinematic modulations, the dynamic (joint
-actuation, articulated foot: the PD study and the compliance experiment, two tasks) runs
-and the friction-law and cause runs.  Here they are
+actuation, articulated foot: the PD study and the compliance experiment, one task per
+compliant run, see :func:`~avianid.studies.reproduce_compliance.compliance_experiment_parts`)
+runs and the friction-law and cause runs.  Here they are
 tasks on a pool of spawned worker processes (:class:`concurrent.futures.ProcessPoolExecutor`)
 while this process does the light studies (stability map, dove perch; the analytical
 jumpers go to the pool, see :data:`POOLED_STEPS`) and then, while it waits, whatever its
@@ -17,8 +18,11 @@ inputs (the models and trials rebuilt from the bundled files give the same numbe
 what is shared is computed once: the paper's firm run goes from the guinea fowl task to
 the step-halving task and into the cause runs' table instead of being run again, and the
 inertial variants' runs are the cause runs' (the sensitivity rows read them from the
-table).  The longest tasks are queued first (the dynamic ones, then the RK4 cause runs,
-then the adaptive ones) and the step-halving study as soon as its base run is in.
+table).  The paper's runs and the analytical jumpers are queued first (figures wait for
+them), then the dynamic runs (the joint-compliance figure waits for them), the RK4 cause
+runs and the adaptive ones; the step-halving study as soon as its base run is in.  Small
+tasks keep both workers busy to the end: a pool of two with one long task left waits
+for it on one core.
 """
 
 from __future__ import annotations
@@ -36,7 +40,15 @@ from .reproduce_causes import (
     causes_and_friction,
     run_settings,
 )
-from .reproduce_compliance import compliance_experiment, compliance_pd, compliance_rows
+from .reproduce_compliance import (
+    compliance_experiment,
+    compliance_experiment_parts,
+    compliance_pd,
+    compliance_pd_parts,
+    compliance_rows,
+    merge_compliance_experiment,
+    merge_compliance_pd,
+)
 
 
 def _guinea_fowl():
@@ -60,13 +72,19 @@ def _section(name: str, ground=None):
         rep.results = {}  # the ground runs are the guinea fowl task's: not sent back
     elif name == "modulation":
         r.modulation_rows(rep, *_guinea_fowl())
-    elif name == "compliance pd":
-        rep.results["pd_convergence"] = compliance_pd()
-    elif name == "compliance experiment":
-        rep.results["compliance"] = compliance_experiment()
     else:  # pragma: no cover - a programming error
         raise ValueError(name)
     return rep.rows, rep.results, time.perf_counter() - t0
+
+
+def _compliance_part(kind: str, part):
+    """One part of the compliance studies (``kind`` "experiment": a
+    :func:`~avianid.studies.reproduce_compliance.compliance_experiment_parts` entry, "pd":
+    a :func:`~avianid.studies.reproduce_compliance.compliance_pd_parts` entry): (its
+    document, seconds)."""
+    t0 = time.perf_counter()
+    doc = compliance_experiment(part) if kind == "experiment" else compliance_pd(part)
+    return doc, time.perf_counter() - t0
 
 
 def _cause_run(key):
@@ -133,19 +151,32 @@ def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
     cause_time = sensitivity_time = 0.0
     ctx = multiprocessing.get_context("spawn")  # no copy of this process's threads or locks
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        # the longest first, but the paper's runs and the analytical jumpers at once: the
-        # figures (written here meanwhile) and the step halving wait for them
-        queue = [("compliance experiment",), ("guinea fowl",)]
+        # the paper's runs and the analytical jumpers at once: the figures (written here
+        # meanwhile) and the step halving wait for them; then the compliance parts (the
+        # longest, and a figure waits for the experiment), the rest; the cause runs,
+        # which no figure needs, last
+        queue = [("guinea fowl",)]
         queue += [(label,) for label, _ in light_steps if label in POOLED_STEPS]
-        queue += [("compliance pd",), ("modulation",)]
+        queue += [("compliance", "experiment", i, part)
+                  for i, part in enumerate(compliance_experiment_parts())]
+        queue += [("compliance", "pd", i, part) for i, part in enumerate(compliance_pd_parts())]
+        queue += [("modulation",)]
         queue += [("cause", k) for k in cause_run_keys()]
+        n_parts = {kind: sum(t[:2] == ("compliance", kind) for t in queue)
+                   for kind in ("experiment", "pd")}
+        parts: dict = {"experiment": {}, "pd": {}}
+        part_time = 0.0
         running: dict = {}
 
         def fill():
             while queue and len(running) < workers + _LOOKAHEAD:
                 task = queue.pop(0)
-                fut = (pool.submit(_cause_run, task[1]) if task[0] == "cause"
-                       else pool.submit(_section, *task))
+                if task[0] == "cause":
+                    fut = pool.submit(_cause_run, task[1])
+                elif task[0] == "compliance":
+                    fut = pool.submit(_compliance_part, task[1], task[3])
+                else:
+                    fut = pool.submit(_section, *task)
                 running[fut] = task
 
         fill()
@@ -174,6 +205,15 @@ def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
                     else:
                         cause_time += seconds
                     continue
+                if task[0] == "compliance":
+                    kind, i = task[1], task[2]
+                    parts[kind][i], seconds = fut.result()
+                    part_time += seconds
+                    if len(parts[kind]) == n_parts[kind]:  # the figure can be drawn now
+                        merge = merge_compliance_experiment if kind == "experiment" else merge_compliance_pd
+                        key = "compliance" if kind == "experiment" else "pd_convergence"
+                        rep.results[key] = merge([parts[kind][j] for j in range(n_parts[kind])])
+                    continue
                 sections[task[0]] = fut.result()
                 rep.results.update(sections[task[0]][1])  # for the figures, at once
                 if task[0] in POOLED_STEPS:
@@ -188,11 +228,10 @@ def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
     labels = {"guinea fowl": "guinea fowl, 3 stiffnesses", "numerics": "numerics and sensitivity",
               "modulation": "kinematic modulation",
               "compliance": "joint actuation and articulated foot"}
-    pd, experiment = sections.pop("compliance pd"), sections.pop("compliance experiment")
     part = Reproduction()
     t0 = time.perf_counter()
-    compliance_rows(part, pd[1]["pd_convergence"], experiment[1]["compliance"])
-    sections["compliance"] = (part.rows, part.results, pd[2] + experiment[2] + time.perf_counter() - t0)
+    compliance_rows(part, rep.results["pd_convergence"], rep.results["compliance"])
+    sections["compliance"] = (part.rows, part.results, part_time + time.perf_counter() - t0)
     bird = rep.results["ground"][0]
     runs = _Runs(bird, _guinea_fowl()[1])
     runs.cache.update(cause_runs)
