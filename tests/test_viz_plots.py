@@ -511,6 +511,47 @@ def test_save_figure_rejects_unknown_format(tmp_path):
     assert plots.save_figure(fig, tmp_path / "map.svg").read_text().lstrip().startswith("<?xml")
 
 
+def test_save_figure_crops_a_png_to_its_drawing_with_the_pad(tmp_path):
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
+    from PIL import Image
+
+    from avianid.viz._mpl import TIGHT_PAD_INCHES
+
+    fig = Figure(figsize=(4.0, 3.0), dpi=72)
+    ax = fig.add_axes((0.25, 0.2, 0.5, 0.5))
+    ax.set_axis_off()
+    ax.add_patch(Rectangle((0.0, 0.0), 1.0, 1.0, color="k", transform=ax.transAxes))
+    canvas = fig.canvas
+    with Image.open(plots.save_figure(fig, tmp_path / "box.png", dpi=100)) as im:
+        size, px = im.size, np.asarray(im.convert("RGB"))
+    pad = TIGHT_PAD_INCHES * 100
+    # the box is 2 x 1.5 in at 100 dpi, plus the pad each side (antialiased edges: 1 px)
+    assert abs(size[0] - (200 + 2 * pad)) <= 2 and abs(size[1] - (150 + 2 * pad)) <= 2
+    assert px[size[1] // 2, size[0] // 2].tolist() == [0, 0, 0]
+    assert px[2, 2].tolist() == [255, 255, 255]
+    assert fig.dpi == 72 and fig.canvas is canvas  # the figure is left as it was
+
+
+def test_save_figure_png_matches_the_tight_bounding_box(ground_runs, tmp_path):
+    """The PNG crop (one drawing) against matplotlib's bbox_inches="tight" (two): the
+    same picture, the margins within one pad (the tight box also holds the blank extent
+    of texts and legends, the crop only what is drawn)."""
+    from PIL import Image
+
+    from avianid.viz._mpl import TIGHT_PAD_INCHES
+
+    bird, runs = ground_runs
+    fig = plots.plot_simulation_frames(runs["soft"], bird)  # equal-aspect panels, margins
+    fig.savefig(tmp_path / "tight.png", dpi=150, bbox_inches="tight")
+    plots.save_figure(fig, tmp_path / "cropped.png")
+    with Image.open(tmp_path / "tight.png") as a, Image.open(tmp_path / "cropped.png") as b:
+        assert np.all(np.abs(np.subtract(a.size, b.size)) <= TIGHT_PAD_INCHES * 150 + 1), (
+            a.size, b.size)
+    uncropped = fig.get_size_inches() * 150
+    assert b.size[0] < uncropped[0] - 0.5 * 150  # the equal-aspect margins are cut off
+
+
 def test_figures_for_job_writes_each_jobs_files(perch_pair, ground_runs, tmp_path):
     paths = plots.figures_for_job("stability_map", tmp_path / "a", smap=stability_map())
     assert [p.name for p in paths] == ["stability_map.png"]

@@ -58,8 +58,18 @@ MINUS_G_COLOUR = "0.75"
 
 
 
+TIGHT_PAD_INCHES = 0.1
+"""White margin [in] kept around a figure's drawing when it is saved (matplotlib's
+``savefig.pad_inches``)."""
+
+
 def save_figure(fig: Figure, path: PathLike, *, dpi: int = 150) -> Path:
-    """Write ``fig`` to ``path`` (format from the suffix), creating the folder; returns it."""
+    """Write ``fig`` to ``path`` (format from the suffix), creating the folder; returns it.
+
+    The figure is cropped to its drawing with :data:`TIGHT_PAD_INCHES` of margin, as
+    ``bbox_inches="tight"`` does; a PNG is cropped after drawing it once
+    (:func:`_png_cropped`), which costs about half of the tight bounding box's two layouts
+    and two drawings."""
     path = Path(path)
     supported = fig.canvas.get_supported_filetypes()
     suffix = path.suffix.lower().lstrip(".")
@@ -68,8 +78,46 @@ def save_figure(fig: Figure, path: PathLike, *, dpi: int = 150) -> Path:
                          f"{', '.join('.' + s for s in sorted(supported))}",
                          field="path", value=str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    if suffix == "png":
+        _png_cropped(fig, dpi).save(path, format="png", dpi=(dpi, dpi),
+                                    pnginfo=_png_info())
+    else:
+        fig.savefig(path, dpi=dpi, bbox_inches="tight", pad_inches=TIGHT_PAD_INCHES)
     return path
+
+
+def _png_info():
+    from matplotlib import __version__
+    from PIL.PngImagePlugin import PngInfo
+
+    info = PngInfo()
+    info.add_text("Software", f"Matplotlib version{__version__}, https://matplotlib.org/")
+    return info
+
+
+def _png_cropped(fig: Figure, dpi: int):
+    """``fig`` drawn once at ``dpi`` (layout included) as a PIL image, cropped to the
+    pixels that differ from the figure's background plus :data:`TIGHT_PAD_INCHES`."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    canvas, old_dpi = fig.canvas, fig.dpi
+    try:
+        fig.dpi = dpi
+        agg = FigureCanvasAgg(fig)
+        agg.draw()
+        rgba = np.array(agg.buffer_rgba())
+    finally:
+        fig.dpi = old_dpi
+        fig.set_canvas(canvas)
+    background = np.round(255 * np.asarray(to_rgba(fig.get_facecolor()))).astype(np.uint8)
+    rows, cols = np.nonzero(np.any(rgba != background, axis=2))
+    if rows.size:
+        pad = int(round(TIGHT_PAD_INCHES * dpi))
+        top, bottom = max(rows.min() - pad, 0), min(rows.max() + 1 + pad, rgba.shape[0])
+        left, right = max(cols.min() - pad, 0), min(cols.max() + 1 + pad, rgba.shape[1])
+        rgba = rgba[top:bottom, left:right]
+    return Image.fromarray(rgba, "RGBA")
 
 
 def _finish(fig: Figure, path: PathLike | None) -> Figure:
