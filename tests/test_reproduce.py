@@ -150,3 +150,31 @@ def test_cause_runs_rk4_first_and_adaptive_only_where_allowed():
     assert run_settings("paper").integrator == run_settings("loaded").integrator == "rk4"
     assert run_settings("paper").dt_s == 1e-5
     assert run_settings("coulomb").integrator == "adaptive"
+
+
+def test_compliance_parts_merge_into_the_whole_experiment_and_pd_study():
+    """The pool's parts of the compliance studies (one run each) put together equal the
+    studies run whole, on a short made-up motion (bookkeeping, not physics)."""
+    from avianid.studies.joint_compliance import joint_compliance_experiment, pd_convergence_study
+    from avianid.studies.reproduce_compliance import (
+        compliance_experiment_parts,
+        compliance_pd_parts,
+        merge_compliance_experiment,
+        merge_compliance_pd,
+    )
+
+    kw = dict(t_end_s=0.05)
+    joints, feet = (1000.0, 5.0), (40.0,)
+    whole = joint_compliance_experiment("synthetic", joint_stiffness_over_mgl=joints,
+                                        foot_stiffness_n_m_per_rad=feet, **kw)
+    parts = compliance_experiment_parts(joints, feet)
+    assert len(parts) == 2 * len(joints) + len(feet)
+    merged = merge_compliance_experiment([joint_compliance_experiment("synthetic", **p, **kw)
+                                          for p in parts])
+    assert json.dumps(merged) == json.dumps(whole)
+    gains = (1e3, 1e2, 1e5)
+    whole = pd_convergence_study("synthetic", gains_n_m_per_rad=gains, feedforward=(False,), **kw)
+    merged = merge_compliance_pd([pd_convergence_study("synthetic", gains_n_m_per_rad=g,
+                                                       feedforward=(False,), **kw)
+                                  for g in compliance_pd_parts(gains)])
+    assert json.dumps(merged) == json.dumps(whole)

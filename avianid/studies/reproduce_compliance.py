@@ -22,10 +22,10 @@ def compliance_pd(gains_n_m_per_rad=COMPLIANCE_PD_GAINS_N_M_PER_RAD):
                                 feedforward=(False,))
 
 
-def compliance_pd_parts() -> list[tuple[float, ...]]:
+def compliance_pd_parts(gains_n_m_per_rad=COMPLIANCE_PD_GAINS_N_M_PER_RAD) -> list[tuple[float, ...]]:
     """The PD study cut into one task per gain (:func:`compliance_pd`'s argument each), so
     that a pool can share them out; :func:`merge_compliance_pd` puts them together."""
-    return [(k,) for k in sorted(COMPLIANCE_PD_GAINS_N_M_PER_RAD)]
+    return [(k,) for k in sorted(gains_n_m_per_rad)]
 
 
 def merge_compliance_pd(parts: list[dict]) -> dict:
@@ -57,17 +57,19 @@ def compliance_experiment(part: dict | None = None):
     return joint_compliance_experiment(DEFAULT_TRIALS["ground"], **{**kw, **(part or {})})
 
 
-def compliance_experiment_parts() -> list[dict]:
-    """The experiment cut into one task per compliant run (each part repeats the rigid
-    reference run, a fraction of a compliant one), in the experiment's order: the spring
-    variants, stiff to soft, then the articulated foot, stiff to soft."""
+def compliance_experiment_parts(joint_stiffness_over_mgl=COMPLIANCE_JOINT_STIFFNESS_OVER_MGL,
+                                foot_stiffness_n_m_per_rad=COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD
+                                ) -> list[dict]:
+    """The experiment cut into one task per compliant run (keywords of
+    :func:`avianid.studies.joint_compliance.joint_compliance_experiment`; each part
+    repeats the rigid reference run, a fraction of a compliant one), in the experiment's
+    order: the spring variants, stiff to soft, then the articulated foot, stiff to soft."""
     from .joint_compliance import SPRING_VARIANTS
 
     joints = [dict(spring_variants=(v,), joint_stiffness_over_mgl=(k,), foot_stiffness_n_m_per_rad=())
-              for v in SPRING_VARIANTS
-              for k in sorted(COMPLIANCE_JOINT_STIFFNESS_OVER_MGL, reverse=True)]
+              for v in SPRING_VARIANTS for k in sorted(joint_stiffness_over_mgl, reverse=True)]
     feet = [dict(joint_stiffness_over_mgl=(), foot_stiffness_n_m_per_rad=(k,))
-            for k in sorted(COMPLIANCE_FOOT_STIFFNESS_N_M_PER_RAD, reverse=True)]
+            for k in sorted(foot_stiffness_n_m_per_rad, reverse=True)]
     return joints + feet
 
 
