@@ -126,9 +126,10 @@ POOLED_STEPS = ("analytical jumpers",)
 analytical jumpers' imports (scipy.optimize, which the workers' dynamic runs import
 anyway, and yourdfpy for the toy jumper) cost more than their computation."""
 
-_LOOKAHEAD = 2
-"""Tasks submitted beyond one per worker, so that a worker finishing while this process
-writes a figure finds its next task queued."""
+_LOOKAHEAD = 8
+"""Tasks submitted beyond one per worker, so that the workers do not run dry while this
+process writes a figure: the pool is only refilled between two figures (up to ~4 s
+apart), and most tasks (one compliance or cause run each) take 0.1-4 s."""
 
 
 def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
