@@ -111,6 +111,23 @@ def test_urdf_cache_misses_when_morphology_variant_or_generator_change(cache_in,
     assert urdf_cache.cache_key(morph, ModelVariant()) != key
 
 
+def test_cached_toy_jumper_urdf_is_the_built_one_and_its_key_follows_the_jumper(cache_in):
+    from avianid.model import toy_jumper as tj
+
+    toy, longer = tj.ToyJumper(), tj.ToyJumper(max_leg_length_m=0.31)
+    built = tj.toy_jumper_urdf(toy).write_xml_string()
+    built = built.decode() if isinstance(built, bytes) else built
+    assert tj.toy_jumper_urdf_string(toy) == built
+    (path,) = cache_in.glob("*.urdf")
+    assert path.read_text(encoding="utf-8") == built
+    other = tj.toy_jumper_urdf_string(longer)  # another jumper: another entry
+    assert other != built and len(list(cache_in.glob("*.urdf"))) == 2
+    assert 'upper="0.31"' in other
+    urdf_cache.clear_memory()
+    path.write_text(built.replace('name="toy_jumper"', 'name="from_disk"'), encoding="utf-8")
+    assert 'name="from_disk"' in tj.toy_jumper_urdf_string(toy)  # read, not rebuilt
+
+
 def test_truncated_cache_file_is_rebuilt_and_off_keeps_nothing(cache_in, monkeypatch):
     morph = load_species("diamond_dove")
     fresh = urdf_cache.cached_urdf_string(morph)

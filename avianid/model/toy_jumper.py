@@ -207,9 +207,26 @@ def toy_jumper_urdf(jumper: ToyJumper = ToyJumper()) -> yourdfpy.URDF:
 
 
 def toy_jumper_urdf_string(jumper: ToyJumper = ToyJumper()) -> str:
-    """URDF XML text of :func:`toy_jumper_urdf`."""
-    xml = toy_jumper_urdf(jumper).write_xml_string()
-    return xml.decode() if isinstance(xml, bytes) else xml
+    """URDF XML text of :func:`toy_jumper_urdf`, from the URDF cache
+    (:mod:`avianid.model.urdf_cache`) when it holds it: building it imports yourdfpy, which
+    costs far more than the toy jumper's simulation.  The key is the SHA-256 of the
+    jumper's parameters, this module's source and the URDF writers' identity."""
+    import dataclasses
+    import hashlib
+    import json
+    from pathlib import Path
+
+    from . import urdf_cache
+
+    def build() -> str:
+        xml = toy_jumper_urdf(jumper).write_xml_string()
+        return xml.decode() if isinstance(xml, bytes) else xml
+
+    h = hashlib.sha256(json.dumps({"toy_jumper": dataclasses.asdict(jumper),
+                                   "generator": urdf_cache.generator_stamp()},
+                                  sort_keys=True, default=repr).encode())
+    h.update(Path(__file__).read_bytes())
+    return urdf_cache.cached_text(h.hexdigest(), build)
 
 
 @dataclass(frozen=True)

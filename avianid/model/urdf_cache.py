@@ -18,7 +18,9 @@ fields (not its ``sources`` or ``path``), the variant, the source text of the mo
 that write the XML (:mod:`.urdf`, :mod:`.morphology`, :mod:`avianid.conventions`) and the
 installed yourdfpy and lxml (their location, size and modification time), so editing a
 species, the generator or upgrading a dependency misses the old entries instead of
-reading them.  A file that is unreadable or not a complete URDF is rebuilt; a cache that
+reading them.  The toy jumper of fig. 6 (:func:`avianid.model.toy_jumper.toy_jumper_urdf_string`)
+is kept the same way, under a key of its parameters and its generator's source.  A file
+that is unreadable or not a complete URDF is rebuilt; a cache that
 cannot be written is skipped (the model is still built, only not kept).
 """
 
@@ -31,6 +33,7 @@ import json
 import os
 import tempfile
 from collections import OrderedDict
+from collections.abc import Callable
 from pathlib import Path
 
 from .morphology import Morphology
@@ -70,6 +73,12 @@ def _stamp() -> str:
             h.update(repr((dep, origin, st and st.st_size, st and st.st_mtime_ns)).encode())
         _generator_stamp = h.hexdigest()
     return _generator_stamp
+
+
+def generator_stamp() -> str:
+    """The SHA-256 (hex) of the URDF writers' identity that every key includes: the source
+    of the modules that write the XML and the installed yourdfpy and lxml."""
+    return _stamp()
 
 
 def cache_key(morph: Morphology, variant: ModelVariant) -> str:
@@ -131,7 +140,18 @@ def cached_urdf_string(morph: Morphology, variant: ModelVariant | None = None) -
     """:func:`avianid.model.urdf.urdf_string` of (morph, variant), from the cache when it
     holds it (byte-identical: the cache stores that function's output)."""
     variant = ModelVariant() if variant is None else variant
-    key = cache_key(morph, variant)
+
+    def build() -> str:
+        from .urdf import urdf_string
+
+        return urdf_string(morph, variant)
+
+    return cached_text(cache_key(morph, variant), build)
+
+
+def cached_text(key: str, build: Callable[[], str]) -> str:
+    """The URDF text stored under ``key`` (a SHA-256 hex of everything the text depends
+    on), from memory, else from the disk cache, else ``build()`` (then stored in both)."""
     text = _memory.get(key)
     if text is not None:
         _memory.move_to_end(key)
@@ -140,9 +160,7 @@ def cached_urdf_string(morph: Morphology, variant: ModelVariant | None = None) -
     path = directory / "urdf" / f"{key}.urdf" if directory is not None else None
     text = _read(path) if path is not None else None
     if text is None:
-        from .urdf import urdf_string
-
-        text = urdf_string(morph, variant)
+        text = build()
         if path is not None:
             _write(path.parent, path, text)
     _memory[key] = text

@@ -150,7 +150,11 @@ def run_parallel(bar, light_steps, workers: int, idle=None) -> Reproduction:
     sections: dict[str, tuple] = {}
     cause_runs: dict = {}
     cause_time = sensitivity_time = 0.0
-    ctx = multiprocessing.get_context("spawn")  # no copy of this process's threads or locks
+    from .pool_start import pool_start_method
+
+    # forked where no other thread runs here (a worker then starts with this process's
+    # imports, instead of importing the toolkit and Pinocchio again), else spawned
+    ctx = multiprocessing.get_context(pool_start_method())
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         # the paper's runs and the analytical jumpers at once: the figures (written here
         # meanwhile) and the step halving wait for them; then the compliance parts (the
