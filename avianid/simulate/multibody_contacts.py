@@ -36,6 +36,7 @@ class ContactLoads:
                 self.planar_paths.append(path[::-1])
         self.path_joints = sorted({j for path in self.planar_paths or [] for _, j in path})
         self.on_root = tuple(bool(root) for _, _, root in contacts)
+        self._joints = tuple(int(j) for _, j, _ in contacts)
         self.last_kinematics = None
         self.contact_tau = np.zeros(model.nv)
         """The generalised forces of the points off the root, from the last call (planar)."""
@@ -55,36 +56,19 @@ class ContactLoads:
             self._planar(q, v, forces, aux, tau)
             return
         lwa = pin.LOCAL_WORLD_ALIGNED
-        acc = {}
         planar = planar and self.planar_paths is not None
         oMi = data.oMi
-        tc = None
-        if planar and self.path_joints:
-            # the origins of the joints on the paths (all points share them), as floats
-            origin = {j: oMi[j].translation[:2].tolist() for j in self.path_joints}
-            tc = [0.0] * self.nv
-        q0, q1 = float(q[0]), float(q[1])
-        rx = ry = rz = 0.0  # the root's generalised forces from the points on it
-        for i, (fid, jid, on_root) in enumerate(self.contacts):
+        points = []
+        for fid, _, _ in self.contacts:
             # updateFramePlacement returns the placement it wrote: indexing oMf costs more
             px, py = pin.updateFramePlacement(model, data, fid).translation[:2].tolist()
             vx, vy = pin.getFrameVelocity(model, data, fid, lwa).linear[:2].tolist()
-            ft, fn = forces(-py, -vy, vx)
-            aux.append((px, py, vx, ft, fn))
-            if on_root:
-                rx += ft
-                ry += fn
-                rz += (px - q0) * fn - (py - q1) * ft
-            elif planar:
-                tc[0] += ft
-                tc[1] += fn
-                tc[2] += (px - q0) * fn - (py - q1) * ft
-                for vi, j in self.planar_paths[i]:
-                    ox, oy = origin[j]
-                    tc[vi] += (px - ox) * fn - (py - oy) * ft
-            else:
-                fx, fy, mz = acc.get(jid, (0.0, 0.0, 0.0))
-                acc[jid] = (fx + ft, fy + fn, mz + px * fn - py * ft)
+            points.append((px, py, vx, vy))
+        acc = None if planar else {}
+        # the origins of the joints on the paths (all points share them), as floats
+        origin = {j: oMi[j].translation[:2].tolist() for j in self.path_joints} if planar else {}
+        origin[1] = (float(q[0]), float(q[1]))
+        rx, ry, rz, tc = self._planar_sums(points, origin, forces, aux, acc)
         tau[0] += rx
         tau[1] += ry
         tau[2] += rz
@@ -140,20 +124,26 @@ class ContactLoads:
         tau += contact
         return tau, contact, aux
 
-    def _planar_sums(self, points, origin, forces, aux):
+    def _planar_sums(self, points, origin, forces, aux, acc=None):
         """(root x, y, theta generalised forces of the points on the root, the generalised
         forces of the points off it (nv entries) or None) from the points' kinematics and
-        the joints' origins; floats or arrays alike."""
-        tc = [0.0] * self.nv if self.path_joints else None
+        the joints' origins (``origin[1]``: the root's); floats or arrays alike.  ``acc``
+        (not a planar chain): a dict that receives, per parent joint, the world (f_x, f_y,
+        m_z about the world origin) of the points off the root instead."""
+        tc = [0.0] * self.nv if self.path_joints and acc is None else None
         q0, q1 = origin[1]
         rx = ry = rz = 0.0
-        for (px, py, vx, vy), on_root, path in zip(points, self.on_root, self.planar_paths, strict=True):
+        paths = self.planar_paths if acc is None else self._joints
+        for (px, py, vx, vy), on_root, path in zip(points, self.on_root, paths, strict=True):
             ft, fn = forces(-py, -vy, vx)
             aux.append((px, py, vx, ft, fn))
             if on_root:
                 rx += ft
                 ry += fn
                 rz += (px - q0) * fn - (py - q1) * ft
+            elif acc is not None:  # path: the point's parent joint
+                fx, fy, mz = acc.get(path, (0.0, 0.0, 0.0))
+                acc[path] = (fx + ft, fy + fn, mz + px * fn - py * ft)
             else:
                 tc[0] += ft
                 tc[1] += fn
