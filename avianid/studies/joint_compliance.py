@@ -368,13 +368,19 @@ def pd_convergence_study(
                 entry["error"] = f"{type(err).__name__}: {err}"
             rows.append(entry)
         doc["runs"] += rows
-        ok = [e for e in rows if "take_off_speed_change_percent" in e]
-        dv = [abs(e["take_off_speed_change_percent"]) for e in ok]
-        da = [abs(e["take_off_angle_change_deg"]) for e in ok]
-        doc["monotonic"][label] = bool(
-            len(ok) == len(rows)
-            and all(b < a for a, b in zip(dv, dv[1:], strict=False))
-            and all(b < a for a, b in zip(da, da[1:], strict=False))
-        )
+        doc["monotonic"][label] = converges_monotonically(rows)
         doc["within_paper_figures_from_n_m_per_rad"][label] = within_paper_figures_from(rows)
     return doc
+
+
+def converges_monotonically(rows: Sequence[dict]) -> bool:
+    """Whether every run of ``rows`` (sorted by gain) took off and both |speed change| and
+    |angle change| from the kinematic run fall at every step to the next gain."""
+    ok = [e for e in rows if "take_off_speed_change_percent" in e]
+    dv = [abs(e["take_off_speed_change_percent"]) for e in ok]
+    da = [abs(e["take_off_angle_change_deg"]) for e in ok]
+    return bool(
+        len(ok) == len(rows)
+        and all(b < a for a, b in zip(dv, dv[1:], strict=False))
+        and all(b < a for a, b in zip(da, da[1:], strict=False))
+    )

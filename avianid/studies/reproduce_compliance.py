@@ -32,16 +32,11 @@ def merge_compliance_pd(parts: list[dict]) -> dict:
     """The PD study of :func:`compliance_pd` from its parts (:func:`compliance_pd_parts`,
     in that order): the same reference run in each, the rows in gain order, the
     convergence verdicts taken again over all rows (as the study takes them)."""
-    from .joint_compliance import within_paper_figures_from
+    from .joint_compliance import converges_monotonically, within_paper_figures_from
 
     doc = {**parts[0], "runs": [e for p in parts for e in p["runs"]]}
     rows = doc["runs"]
-    ok = [e for e in rows if "take_off_speed_change_percent" in e]
-    dv = [abs(e["take_off_speed_change_percent"]) for e in ok]
-    da = [abs(e["take_off_angle_change_deg"]) for e in ok]
-    doc["monotonic"] = {"pd": bool(len(ok) == len(rows)
-                                   and all(b < a for a, b in zip(dv, dv[1:], strict=False))
-                                   and all(b < a for a, b in zip(da, da[1:], strict=False)))}
+    doc["monotonic"] = {"pd": converges_monotonically(rows)}
     doc["within_paper_figures_from_n_m_per_rad"] = {"pd": within_paper_figures_from(rows)}
     return doc
 
