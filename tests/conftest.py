@@ -54,6 +54,51 @@ def reproduced_stdout(reproduced):
     return reproduced[1]
 
 
+@pytest.fixture(scope="session")
+def ground_birds():
+    """(the rigid-foot guinea fowl, the articulated-foot one, the bundled ground trial's
+    motion), for the dynamic runs' tests."""
+    from avianid.kinematics.trials import DEFAULT_TRIALS, load_trial
+    from avianid.model.bird import load_bird
+
+    bird = load_bird("guinea_fowl", "ground", wings=False)
+    foot = load_bird("guinea_fowl", "ground", wings=False, foot="articulated")
+    motion = load_trial(DEFAULT_TRIALS["ground"], wings=False, limits=bird.joint_limits()).motion
+    return bird, foot, motion
+
+
+class _Integrating(Exception):
+    pass
+
+
+def integrate_arguments(bird, motion, contact="firm", **options) -> dict:
+    """The arguments an adaptive ground run of ``bird`` hands to the integrator
+    (``avianid.simulate.api._integrate``: run_class, engine, law, settings, local, t0, t1,
+    s0, wall0), taken there: the run is set up (start state included), not integrated."""
+    import importlib
+
+    from avianid.jobs.ground import run_ground
+    from avianid.simulate import SimulationSettings
+
+    api = importlib.import_module("avianid.simulate.api")
+    box = {}
+
+    def capture(run_class, engine, law, settings, local, t0, t1, s0, wall0):
+        box.update(run_class=run_class, engine=engine, law=law, settings=settings, local=local,
+                   t0=t0, t1=t1, s0=s0, wall0=wall0)
+        raise _Integrating
+
+    original = api._integrate
+    api._integrate = capture
+    try:
+        run_ground(bird, motion, contact, SimulationSettings(integrator="adaptive"), **options)
+    except _Integrating:
+        pass
+    finally:
+        api._integrate = original
+    return box
+
+
 def run_cli(*argv):
     """Run ``avianid`` in a subprocess; returns CompletedProcess (text)."""
     import subprocess

@@ -6,7 +6,6 @@ bookkeeping (evaluations by purpose add up; the cyclic collector is back on afte
 from __future__ import annotations
 
 import gc
-import importlib
 
 import numpy as np
 import pinocchio as pin
@@ -14,46 +13,20 @@ import pytest
 
 from avianid.dynamics.actuation import Actuation
 from avianid.jobs.ground import run_ground, simulation_options
-from avianid.kinematics.trials import DEFAULT_TRIALS, load_trial
-from avianid.model.bird import load_bird
 from avianid.simulate import SimulationSettings
 from avianid.simulate.multibody_contacts import ContactLoads, PlanarPoints
 
-api = importlib.import_module("avianid.simulate.api")
-
-
-@pytest.fixture(scope="module")
-def birds():
-    bird = load_bird("guinea_fowl", "ground", wings=False)
-    foot = load_bird("guinea_fowl", "ground", wings=False, foot="articulated")
-    motion = load_trial(DEFAULT_TRIALS["ground"], wings=False, limits=bird.joint_limits()).motion
-    return bird, foot, motion
+from .conftest import integrate_arguments
 
 
 def _engine(bird, motion, **kw):
-    box = {}
-
-    class Stop(Exception):
-        pass
-
-    def capture(run_class, engine, law, settings, local, t0, t1, s0, wall0):
-        box.update(engine=engine, law=law, s0=s0)
-        raise Stop
-
-    original = api._integrate
-    api._integrate = capture
-    try:
-        run_ground(bird, motion, "firm", SimulationSettings(integrator="adaptive"), **kw)
-    except Stop:
-        pass
-    finally:
-        api._integrate = original
-    return box["engine"], box["law"], box["s0"]
+    got = integrate_arguments(bird, motion, **kw)
+    return got["engine"], got["law"], got["s0"]
 
 
 @pytest.mark.parametrize("which", ["rigid", "articulated"])
-def test_planar_points_equal_pinocchio_kinematics(birds, which):
-    bird, foot, motion = birds
+def test_planar_points_equal_pinocchio_kinematics(ground_birds, which):
+    bird, foot, motion = ground_birds
     model = (bird if which == "rigid" else foot).model
     dyn, _, _ = _engine(bird if which == "rigid" else foot, motion,
                         **({"actuation": Actuation.pd(1e4)} if which == "rigid"
@@ -74,10 +47,10 @@ def test_planar_points_equal_pinocchio_kinematics(birds, which):
             np.testing.assert_allclose(o, data.oMi[j].translation[:2], rtol=0, atol=1e-13)
 
 
-def test_generalised_contact_forces_equal_the_external_force_route(birds):
+def test_generalised_contact_forces_equal_the_external_force_route(ground_birds):
     """On the articulated foot (points off the root), ABA with the generalised contact
     forces equals ABA with the same loads as Pinocchio external forces on the toe joints."""
-    _, foot, motion = birds
+    _, foot, motion = ground_birds
     dyn, law, s0 = _engine(foot, motion, **simulation_options(foot="articulated"))
     m = dyn.model
     loads = ContactLoads(m, dyn.contacts)
@@ -102,8 +75,8 @@ def test_generalised_contact_forces_equal_the_external_force_route(birds):
         np.testing.assert_allclose(a_planar, a_ext, rtol=1e-10, atol=1e-8 * np.max(np.abs(a_ext)))
 
 
-def test_implicit_run_counts_its_evaluations_and_restores_the_collector(birds):
-    bird, _, motion = birds
+def test_implicit_run_counts_its_evaluations_and_restores_the_collector(ground_birds):
+    bird, _, motion = ground_birds
     assert gc.isenabled()
     sim = run_ground(bird, motion, "firm", SimulationSettings(integrator="adaptive"),
                      actuation=Actuation.pd(1e4)).simulation

@@ -6,8 +6,6 @@ derivatives against differences of RNEA."""
 
 from __future__ import annotations
 
-import importlib
-
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -15,49 +13,22 @@ import pytest
 from avianid.conventions import G
 from avianid.dynamics.actuation import Actuation
 from avianid.dynamics.contact import SpringDamperContact
-from avianid.jobs.ground import run_ground, simulation_options
-from avianid.kinematics.trials import DEFAULT_TRIALS, load_trial
-from avianid.model.bird import load_bird
-from avianid.simulate import SimulationSettings
+from avianid.jobs.ground import simulation_options
 from avianid.simulate.multibody_jacobian import analytic_jacobian, chain_root_model
 
-api = importlib.import_module("avianid.simulate.api")
+from .conftest import integrate_arguments
 
 
-class _Captured(Exception):
-    pass
-
-
-@pytest.fixture(scope="module")
-def birds():
-    bird = load_bird("guinea_fowl", "ground", wings=False)
-    foot = load_bird("guinea_fowl", "ground", wings=False, foot="articulated")
-    motion = load_trial(DEFAULT_TRIALS["ground"], wings=False, limits=bird.joint_limits()).motion
-    return bird, foot, motion
-
-
-def _run(birds, case: str, contact="firm"):
+def _run(ground_birds, case: str, contact="firm"):
     """The multibody run object (set up, at its start state) of one dynamic case."""
-    bird, foot, motion = birds
+    bird, foot, motion = ground_birds
     mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
     b, kw = {"pd": (bird, {"actuation": Actuation.pd(1e4)}),
              "elastic": (bird, {"actuation": Actuation.elastic(10.0 * mgl)}),
              "foot": (foot, simulation_options(foot="articulated"))}[case]
-    box = {}
-
-    def capture(run_class, engine, law, settings, local, t0, t1, s0, wall0):
-        box.update(run=run_class(engine, law, settings, 0.05), t0=t0, s0=s0)
-        raise _Captured
-
-    original = api._integrate
-    api._integrate = capture
-    try:
-        run_ground(b, motion, contact, SimulationSettings(integrator="adaptive"), **kw)
-    except _Captured:
-        pass
-    finally:
-        api._integrate = original
-    return box["run"], box["t0"], box["s0"]
+    got = integrate_arguments(b, motion, contact, **kw)
+    run = got["run_class"](got["engine"], got["law"], got["settings"], 0.05)
+    return run, got["t0"], got["s0"]
 
 
 def _central_differences(run, s, ref):
@@ -87,10 +58,10 @@ def _states(run, t0, s0, n=4, seed=0):
 
 
 @pytest.mark.parametrize("case", ["pd", "elastic", "foot"])
-def test_jacobian_equals_central_differences(birds, case):
+def test_jacobian_equals_central_differences(ground_birds, case):
     """Every row within 1e-5 of its largest entry (the differences' own noise is ~1e-7
     there: entries reach 1e9 /s^2 on the light foot), and ds/dt exactly the engine's."""
-    run, t0, s0 = _run(birds, case)
+    run, t0, s0 = _run(ground_birds, case)
     for s, ref in _states(run, t0, s0):
         f, J = run.jacobian(s, ref)
         np.testing.assert_allclose(f, run.deriv(s, ref), rtol=1e-14, atol=1e-12)
@@ -101,8 +72,8 @@ def test_jacobian_equals_central_differences(birds, case):
 
 
 @pytest.mark.parametrize("friction", ["loaded", "coulomb"])
-def test_jacobian_under_other_friction_laws(birds, friction):
-    run, t0, s0 = _run(birds, "pd", SpringDamperContact(friction=friction, friction_coefficient=0.3))
+def test_jacobian_under_other_friction_laws(ground_birds, friction):
+    run, t0, s0 = _run(ground_birds, "pd", SpringDamperContact(friction=friction, friction_coefficient=0.3))
     for s, ref in _states(run, t0, s0, seed=1):
         _, J = run.jacobian(s, ref)
         Jd = _central_differences(run, s, ref)
@@ -137,8 +108,8 @@ def test_contact_slopes_equal_differences(friction):
     assert checked > 50
 
 
-def test_chain_root_model_has_the_same_dynamics_and_exact_derivatives(birds):
-    model = birds[1].model.copy()
+def test_chain_root_model_has_the_same_dynamics_and_exact_derivatives(ground_birds):
+    model = ground_birds[1].model.copy()
     model.armature[:] = np.linspace(1e-4, 3e-4, model.nv)
     chain = chain_root_model(model)
     dm, dc = model.createData(), chain.createData()
@@ -160,18 +131,18 @@ def test_chain_root_model_has_the_same_dynamics_and_exact_derivatives(birds):
         np.testing.assert_allclose(np.triu(M), np.triu(Mc), atol=1e-12)
 
 
-def test_external_forces_fall_back_to_differences(birds):
-    run, _, _ = _run(birds, "pd")
+def test_external_forces_fall_back_to_differences(ground_birds):
+    run, _, _ = _run(ground_birds, "pd")
     run.engine.external_forces = lambda q, v: [pin.Force.Zero()] * run.engine.model.njoints
     assert analytic_jacobian(run.engine, run.law) is None
 
 
-def test_jacobian_block_is_the_free_states_block_of_central_differences(birds):
+def test_jacobian_block_is_the_free_states_block_of_central_differences(ground_birds):
     """The foot on prescribed legs: the block of the free coordinates' states (what the
     implicit integrator's Newton systems use) within 1e-5 of central differences row by
     row, equal to those rows and columns of the full Jacobian, and the differences' other
     rows and columns exactly zero (the engine overwrites the prescribed states)."""
-    run, t0, s0 = _run(birds, "foot")
+    run, t0, s0 = _run(ground_birds, "foot")
     K = run.free_states
     out = np.setdiff1d(np.arange(s0.size), K)
     assert 0 < len(K) < s0.size and len(out) > 0
@@ -187,11 +158,11 @@ def test_jacobian_block_is_the_free_states_block_of_central_differences(birds):
 
 
 @pytest.mark.parametrize("case", ["pd", "foot"])
-def test_closed_form_path_equals_the_pinocchio_route(birds, case):
+def test_closed_form_path_equals_the_pinocchio_route(ground_birds, case):
     """The float path (planar closed-form kinematics, the foot's passive torques and contact
     loads in floats) against the route through Pinocchio's kinematics and numpy torques:
     state derivative, contact entries and exact Jacobian within 1e-12 (relative)."""
-    run, t0, s0 = _run(birds, case)
+    run, t0, s0 = _run(ground_birds, case)
     dyn = run.engine
     assert dyn.loads.kinematics is not None
     assert (dyn._float_torques is not None) == (case == "foot")
