@@ -96,11 +96,13 @@ class _MultibodyRun:
         f, (q, v, a, aux) = self._evaluated(s, ref)
         return f, self._jacobian.block(q, v, a, aux)
 
-    def _evaluated(self, s, ref):
+    def _evaluated(self, s, ref, aux=None):
+        """(ds/dt, (q, v, a, aux)) at state s: the engine's evaluation, counted; aux (a new
+        list if None) receives the contact entries."""
         nv = self.nv
         q = s[:nv].copy()
         v = s[nv:].copy()
-        aux = []
+        aux = [] if aux is None else aux
         a = self.engine.evaluate(q, v, ref[0], ref[1], ref[2], self.forces, aux)
         self.mon.evaluations += 1
         return np.concatenate((v, a)), (q, v, a, aux)
@@ -108,12 +110,7 @@ class _MultibodyRun:
     def deriv(self, s: np.ndarray, ref, aux=None) -> np.ndarray:
         """ds/dt (2 nv,) at state s; ref: (q_ref, v_ref, a_ref) of the motion then; aux, if
         a list, receives the contact entries."""
-        nv = self.nv
-        q = s[:nv].copy()
-        v = s[nv:].copy()
-        a = self.engine.evaluate(q, v, ref[0], ref[1], ref[2], self.forces, [] if aux is None else aux)
-        self.mon.evaluations += 1
-        return np.concatenate((v, a))
+        return self._evaluated(s, ref, aux)[0]
 
     # -- what switching and the integrators use --------------------------------------
 
