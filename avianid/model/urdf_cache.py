@@ -56,8 +56,9 @@ def cache_dir() -> Path | None:
     return (Path(xdg) if xdg else Path.home() / ".cache") / "avianid"
 
 
-def _stamp() -> str:
-    """The generator's identity: its source text and the installed XML writers."""
+def generator_stamp() -> str:
+    """The SHA-256 (hex) of the URDF writers' identity that every key includes: the source
+    of the modules that write the XML and the installed yourdfpy and lxml."""
     global _generator_stamp
     if _generator_stamp is None:
         from .. import conventions
@@ -75,17 +76,11 @@ def _stamp() -> str:
     return _generator_stamp
 
 
-def generator_stamp() -> str:
-    """The SHA-256 (hex) of the URDF writers' identity that every key includes: the source
-    of the modules that write the XML and the installed yourdfpy and lxml."""
-    return _stamp()
-
-
 def cache_key(morph: Morphology, variant: ModelVariant) -> str:
     """SHA-256 (hex) of the morphology, the variant and the generator's identity."""
     fields = {f.name: getattr(morph, f.name) for f in dataclasses.fields(morph) if f.compare}
     text = json.dumps({"morphology": fields, "variant": dataclasses.asdict(variant),
-                       "generator": _stamp()}, sort_keys=True, default=repr)
+                       "generator": generator_stamp()}, sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
