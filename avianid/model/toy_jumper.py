@@ -213,7 +213,6 @@ def toy_jumper_urdf_string(jumper: ToyJumper = ToyJumper()) -> str:
     jumper's parameters, this module's source and the URDF writers' identity."""
     import dataclasses
     import hashlib
-    import json
     from pathlib import Path
 
     from . import urdf_cache
@@ -222,11 +221,9 @@ def toy_jumper_urdf_string(jumper: ToyJumper = ToyJumper()) -> str:
         xml = toy_jumper_urdf(jumper).write_xml_string()
         return xml.decode() if isinstance(xml, bytes) else xml
 
-    h = hashlib.sha256(json.dumps({"toy_jumper": dataclasses.asdict(jumper),
-                                   "generator": urdf_cache.generator_stamp()},
-                                  sort_keys=True, default=repr).encode())
-    h.update(Path(__file__).read_bytes())
-    return urdf_cache.cached_text(h.hexdigest(), build)
+    source = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
+    key = urdf_cache.content_key({"toy_jumper": dataclasses.asdict(jumper), "source": source})
+    return urdf_cache.cached_text(key, build)
 
 
 @dataclass(frozen=True)

@@ -79,8 +79,13 @@ def generator_stamp() -> str:
 def cache_key(morph: Morphology, variant: ModelVariant) -> str:
     """SHA-256 (hex) of the morphology, the variant and the generator's identity."""
     fields = {f.name: getattr(morph, f.name) for f in dataclasses.fields(morph) if f.compare}
-    text = json.dumps({"morphology": fields, "variant": dataclasses.asdict(variant),
-                       "generator": generator_stamp()}, sort_keys=True, default=repr)
+    return content_key({"morphology": fields, "variant": dataclasses.asdict(variant)})
+
+
+def content_key(inputs: dict) -> str:
+    """SHA-256 (hex) of ``inputs`` (JSON, keys sorted, other values by repr) and the URDF
+    writers' identity (:func:`generator_stamp`): the key of a URDF built from them."""
+    text = json.dumps({**inputs, "generator": generator_stamp()}, sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
