@@ -46,6 +46,7 @@ from .inputs import (
     _motion_columns,
     resolve_contact,
 )
+from .planar_centroidal import planar_centroidal, planar_tree
 from .settings import PrescribedMotion
 
 
@@ -210,6 +211,9 @@ class _Engine:
             self.geo_const = None
         self.body_id = _body_frame_id(model, body_frame)
         self._checked_motion = False
+        # all nodes at once where the joints below the root are planar (else Pinocchio)
+        frames = self.contact_ids + ([self.body_id] if self.body_id is not None else [])
+        self._tree = planar_tree(model, frames)
 
     # -- prescribed motion ----------------------------------------------------------
 
@@ -222,6 +226,8 @@ class _Engine:
         """Evaluate the motion and its whole-body quantities at ``times`` (n,)."""
         times = np.asarray(times, dtype=float)
         qj, vj, aj = self.joint_motion(times)
+        if self._tree is not None:
+            return self._prescribed_planar(times, qj, vj, aj, body)
         model, data = self.model, self.data
         n = len(times)
         nc = len(self.contact_ids)
@@ -274,14 +280,31 @@ class _Engine:
                 dhg[5],
             )
         p = np.array(rows, dtype=float).reshape(n, 10)
-        if np.any(p[:, 6] <= 1e-12 * m):
-            t_bad = times[np.argmax(p[:, 6] <= 1e-12 * m)]
+        self._check_inertia(times, p)
+        return _Prescribed(p=p, geo=np.array(geo), qj=qj, vj=vj, body=body_out)
+
+    def _prescribed_planar(self, times, qj, vj, aj, body: bool) -> _Prescribed:
+        """:meth:`prescribed` for a planar tree, all nodes at once
+        (:mod:`avianid.simulate.planar_centroidal`)."""
+        p, frames = planar_centroidal(self._tree, qj, vj, aj)
+        self._check_inertia(times, p)
+        nc = len(self.contact_ids)
+        if self.geo_const is None:
+            geo = np.ascontiguousarray(frames[:, :nc, :4])
+        else:
+            geo = np.broadcast_to(np.array(self.geo_const), (len(times), nc, 4))
+        body_out = frames[:, nc, 4:6].copy() if (body and self.body_id is not None) else None
+        return _Prescribed(p=p, geo=geo, qj=qj, vj=vj, body=body_out)
+
+    def _check_inertia(self, times, p) -> None:
+        """InputError where the whole-body inertia about the CoM (p's column 6) is zero."""
+        if np.any(p[:, 6] <= 1e-12 * self.mass):
+            t_bad = times[np.argmax(p[:, 6] <= 1e-12 * self.mass)]
             raise InputError(
                 f"the whole-body inertia about the CoM is zero at t = {t_bad:.6g}"
                 " s, so the root pitch is undetermined; give a body inertia",
                 field="inertia",
             )
-        return _Prescribed(p=p, geo=np.array(geo), qj=qj, vj=vj, body=body_out)
 
 
 def static_equilibrium(
