@@ -2,11 +2,14 @@
 the details it is made from (timings are reported, never asserted: the machine is shared)."""
 
 import math
+import os
 import statistics
+import subprocess
 
 import pytest
 
 from avianid.studies import bench
+from avianid.studies.bench_reproduce import bench_reproduce
 from avianid.studies.bench_startup import COMMANDS, bench_startup
 
 
@@ -19,8 +22,10 @@ def quick_bench():
 def test_bench_reports_every_headline_field_finite(quick_bench):
     d = quick_bench
     assert set(bench.HEADLINE_FIELDS) <= set(d)
-    assert len(bench.HEADLINE_FIELDS) == 14
-    for key in bench.HEADLINE_FIELDS:
+    assert len(bench.HEADLINE_FIELDS) == 16
+    # the reproduction is timed only with --reproduce
+    assert d["reproduce_wall_s"] is None and d["reproduce_rk4_jumps"] is None and "reproduce" not in d
+    for key in bench.HEADLINE_FIELDS[:14]:
         assert isinstance(d[key], float) and math.isfinite(d[key]), key
         if not key.endswith("_error") and not key.endswith("_error_deg"):
             assert d[key] > 0, key
@@ -58,3 +63,17 @@ def test_startup_ratio_is_perch_over_the_pinocchio_import():
     assert st["perch_over_pinocchio_import"] == pytest.approx(
         st["perch_cli_wall_s"] / st["python_pinocchio_import_s"])
     assert all(len(v) == 1 for v in st["times_s"].values())
+
+
+def test_reproduce_figure_is_one_fresh_run_in_rk4_jumps(tmp_path):
+    # a stand-in command that writes into the folder it is given, as reproduce does
+    marker = tmp_path / "seen"
+    write = ("-c", "import pathlib, sys; out = pathlib.Path(sys.argv[1]); out.mkdir(); "
+             f"(out / 'REPORT.md').write_text('x'); pathlib.Path({str(marker)!r}).write_text(str(out))")
+    r = bench_reproduce(0.5, command=write)
+    assert r["reproduce_wall_s"] > 0
+    assert r["reproduce_rk4_jumps"] == pytest.approx(r["reproduce_wall_s"] / 0.5)
+    out = marker.read_text()
+    assert out.endswith("reproduction") and not os.path.exists(out)  # removed after
+    with pytest.raises(subprocess.CalledProcessError):
+        bench_reproduce(0.5, command=("-c", "raise SystemExit(3)"))

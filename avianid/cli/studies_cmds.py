@@ -29,7 +29,8 @@ def _cmd_bench(args) -> int:
         return 0
     from ..studies.bench import format_bench, run_bench
 
-    r = run_bench(sweep=not args.no_sweep, repeats=args.repeats, dynamic=not args.no_dynamic)
+    r = run_bench(sweep=not args.no_sweep, repeats=args.repeats, dynamic=not args.no_dynamic,
+                  reproduce=args.reproduce)
     if args.json:
         print_json(r)
     else:
@@ -92,6 +93,9 @@ def add_parsers(sub) -> None:
     s.add_argument("--no-sweep", action="store_true", help="skip the sweep throughput figure")
     s.add_argument("--no-dynamic", action="store_true",
                    help="skip the PD / series-elastic / articulated-foot runs")
+    s.add_argument("--reproduce", action="store_true",
+                   help="also time one `avianid reproduce` in a fresh interpreter, in seconds "
+                   "and in RK4 jumps of the same run (half a minute or more)")
     s.add_argument("--precision", nargs="?", const="", default=None, metavar="FIGURE",
                    help="instead: the work-precision diagram of the ground job's integrators "
                    "(take-off errors vs evaluations and wall time over rtol/atol and RK4 steps) "

@@ -112,22 +112,25 @@ HEADLINE_FIELDS = (
     "fast_take_off_speed_rel_error", "fast_take_off_angle_error_deg",
     "inverse_dynamics_samples_per_s", "import_s", "perch_cli_wall_s", "python_pinocchio_import_s",
     "dynamic_pd_wall_s", "dynamic_elastic_wall_s", "dynamic_articulated_wall_s",
-    "sweep_cases_per_s_per_worker",
+    "sweep_cases_per_s_per_worker", "reproduce_wall_s", "reproduce_rk4_jumps",
 )
 """The top-level numbers of one ``avianid bench --json`` run ("fast": the adaptive
 integrator; its errors are against RK4 at 2.5e-6 s).  A part skipped (``--no-sweep``,
-``--no-dynamic``) leaves its fields None."""
+``--no-dynamic``, or ``--reproduce`` not given) leaves its fields None."""
 
 _DYNAMIC_FIELDS = {"dynamic_pd_wall_s": "pd_kp_1e4", "dynamic_elastic_wall_s": "elastic_10_mgl",
                    "dynamic_articulated_wall_s": "articulated_foot"}
 
 
 def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
-              sweep_cases: int = 16, startup_runs: int | None = None) -> dict:
+              sweep_cases: int = 16, startup_runs: int | None = None,
+              reproduce: bool = False) -> dict:
     """Every measurement of ``avianid bench`` in one run: the :data:`HEADLINE_FIELDS` at the
-    top level, the details under "ground", "inverse", "startup", "sweep" and "dynamic".
-    ``sweep_cases`` / ``startup_runs``: the sweep's size and the fresh-interpreter runs
-    per start-up figure (None: 2 ``repeats`` + 1; smaller: a quicker, noisier bench)."""
+    top level, the details under "ground", "inverse", "startup", "sweep", "dynamic" and
+    "reproduce".  ``sweep_cases`` / ``startup_runs``: the sweep's size and the
+    fresh-interpreter runs per start-up figure (None: 2 ``repeats`` + 1; smaller: a
+    quicker, noisier bench); ``reproduce``: also time one ``avianid reproduce``
+    (:mod:`avianid.studies.bench_reproduce`, half a minute or more)."""
     from .bench_startup import bench_startup
 
     out = dict.fromkeys(HEADLINE_FIELDS)
@@ -155,6 +158,11 @@ def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
     if dynamic:
         out["dynamic"] = bench_dynamic(repeats)
         out.update({k: out["dynamic"][name]["wall_s"] for k, name in _DYNAMIC_FIELDS.items()})
+    if reproduce:
+        from .bench_reproduce import bench_reproduce
+
+        out["reproduce"] = bench_reproduce(g["rk4_wall_s"])
+        out.update({k: out["reproduce"][k] for k in ("reproduce_wall_s", "reproduce_rk4_jumps")})
     out["note"] = ("best of repeated runs on a shared machine; compare ratios within one run")
     return out
 
@@ -194,5 +202,9 @@ def format_bench(r: dict) -> str:
               f"evaluations (Radau); take-off {100 * d['take_off_speed_change']:+.3f} %, "
               f"{d['take_off_angle_change_deg']:+.3f} deg vs kinematic"
               for name, d in r.get("dynamic", {}).items()]
+    if "reproduce" in r:
+        rep = r["reproduce"]
+        lines.append(f"avianid reproduce: {rep['reproduce_wall_s']:.1f} s = "
+                     f"{rep['reproduce_rk4_jumps']:.1f} RK4 jumps ({rep['cpu_count']} cores)")
     lines.append(r["note"])
     return "\n".join(lines)
