@@ -16,10 +16,12 @@ written with whole-body quantities (Newton-Euler for the whole system):
 G = r + R(theta) c(t) is the centre of mass, c(t) its position in the root frame; I_G(t)
 the whole-body inertia about G (z axis) and h(t) the angular momentum of the joint motion
 about G with the root at rest -- all functions of the prescribed joint motion only, so
-they are computed with Pinocchio (``computeCentroidalMomentumTimeVariation``) once per
-time node before the loop, and each dynamics evaluation is a few dozen flops.  For
+they are computed once per time node before the loop, and each dynamics evaluation is a
+few dozen flops.  For a planar joint tree (the birds' legs) all nodes are computed at
+once from planar kinematics (:mod:`avianid.simulate.planar_centroidal`); otherwise node
+by node with Pinocchio (``computeCentroidalMomentumTimeVariation``), where for
 out-of-plane joints (wings) only the z-components enter; the planar root takes up the
-rest.  :func:`root_acceleration_partitioned` is the textbook RNEA + CRBA partition; the
+rest.  The two routes agree to 1e-13 (tests).  :func:`root_acceleration_partitioned` is the textbook RNEA + CRBA partition; the
 tests check that the two agree.
 
 The run of this engine (integration loops, outputs) is :mod:`avianid.simulate.centroidal_run`.
@@ -165,6 +167,12 @@ class _Prescribed:
     body: np.ndarray | None
 
 
+PLANAR_MIN_NODES = 8
+"""Fewest time nodes evaluated by the vectorised planar route: its hundred-odd array
+operations cost about as much as Pinocchio's route at 4-8 nodes (measured), so a run's
+single nodes (its start, its take-off) go node by node."""
+
+
 class _Engine:
     """Model + motion + contacts: validation and the Pinocchio side (private)."""
 
@@ -226,7 +234,7 @@ class _Engine:
         """Evaluate the motion and its whole-body quantities at ``times`` (n,)."""
         times = np.asarray(times, dtype=float)
         qj, vj, aj = self.joint_motion(times)
-        if self._tree is not None:
+        if self._tree is not None and len(times) >= PLANAR_MIN_NODES:
             return self._prescribed_planar(times, qj, vj, aj, body)
         model, data = self.model, self.data
         n = len(times)

@@ -29,8 +29,9 @@ def tolerances(settings, method: str) -> tuple[float, float]:
 # quantities at 5e-4 s is within 4e-8 (relative to each column's range) of direct
 # Pinocchio evaluation on the bundled guinea-fowl ground trial (the CoM acceleration; the
 # CoM and its rate within 2e-10), moves its take-off speed by 4e-10 (relative) and angle
-# by 2e-7 deg, and costs 2.5 x fewer Pinocchio passes than 2e-4 s; Radau's
-# reference-motion table keeps 2e-4 s
+# by 2e-7 deg, and costs 2.5 x fewer Pinocchio passes than 2e-4 s (for out-of-plane
+# models; a planar tree's nodes cost ~3 us each, see avianid.simulate.planar_centroidal);
+# Radau's reference-motion table keeps 2e-4 s
 DEFAULT_TABLE_STEPS: dict[str, float] = {"dp5": 5e-4, "radau": 2e-4}
 
 
