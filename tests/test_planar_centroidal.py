@@ -2,11 +2,14 @@
 node-by-node route (``computeCentroidalMomentumTimeVariation`` and frame kinematics)."""
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
+from avianid.conventions import G
 from avianid.kinematics.trials import DEFAULT_TRIALS, load_trial
 from avianid.model.bird import load_bird
-from avianid.simulate.centroidal import _Engine
+from avianid.simulate import centroidal
+from avianid.simulate.centroidal import PLANAR_MIN_NODES, _Engine
 from avianid.simulate.planar_centroidal import planar_tree
 from tests.test_simulate import LEG, _inertial, _joint, leg_xml, planar_model
 
@@ -85,7 +88,49 @@ def test_planar_route_matches_pinocchio_on_the_bundled_guinea_fowl(variant):
     assert_routes_agree(*both_routes(bird.model, motion, "body_cog", times))
 
 
+def _root_with(placement: pin.SE3) -> pin.Model:
+    """The test leg on a composite root whose RZ joint sits at ``placement``."""
+    root = pin.JointModelComposite(3)
+    root.addJoint(pin.JointModelPX())
+    root.addJoint(pin.JointModelPY())
+    root.addJoint(pin.JointModelRZ(), placement)
+    model = pin.buildModelFromXML(leg_xml(), root)
+    model.gravity = pin.Motion(np.array([0.0, -G, 0.0]), np.zeros(3))
+    return model
+
+
 def test_models_with_out_of_plane_joints_take_pinocchio():
     assert planar_tree(planar_model(leg_xml(wing=True))) is None
     assert planar_tree(load_bird("guinea_fowl", "ground", wings=True).model) is None
     assert planar_tree(load_bird("guinea_fowl", "ground", wings=False).model) is not None
+    knee = _joint("knee", "shank", "thigh", "0.1 0 0")
+    for changed in (knee.replace('<origin xyz="0.1 0 0"/>', '<origin xyz="0.1 0 0" rpy="3.14159 0 0"/>'),
+                    knee.replace('type="revolute"', 'type="prismatic"').replace('axis xyz="0 0 1"',
+                                                                               'axis xyz="1 0 0"')):
+        assert changed != knee
+        assert planar_tree(planar_model(leg_xml().replace(knee, changed))) is None
+    # a contact frame turned out of the plane, and a root whose frame is
+    model = planar_model(leg_xml())
+    toe = model.getFrameId("front_toe")
+    model.frames[toe].placement = pin.SE3(pin.utils.rotate("x", 0.3), np.zeros(3))
+    assert planar_tree(model) is not None and planar_tree(model, [toe]) is None
+    tilted = _root_with(pin.SE3(pin.utils.rotate("x", 0.3), np.zeros(3)))
+    assert planar_tree(tilted) is None
+    # a root turned in the plane: its frame at zero coordinates is the tree's first placement
+    turned = planar_tree(_root_with(pin.SE3(pin.utils.rotate("z", 0.5), np.array([0.2, 0.1, 0.0]))))
+    assert turned.offsets[0] == pytest.approx(0.2 + 0.1j) and turned.angles[0] == pytest.approx(0.5)
+
+
+def test_a_few_nodes_take_pinocchio_and_many_the_planar_route(monkeypatch):
+    bird = load_bird("guinea_fowl", "ground", wings=False)
+    motion = load_trial(DEFAULT_TRIALS["ground"], wings=False, limits=bird.joint_limits()).motion
+    eng = _Engine(bird.model, motion, TOES, "body_cog")
+
+    def refused(*args):
+        raise AssertionError("the planar route was taken")
+
+    monkeypatch.setattr(centroidal, "planar_centroidal", refused)
+    few = np.linspace(motion.t_start, motion.t_end, PLANAR_MIN_NODES - 1)
+    assert eng.prescribed(few, body=True).p.shape == (PLANAR_MIN_NODES - 1, 10)
+    with pytest.raises(AssertionError, match="planar route"):
+        eng.prescribed(np.linspace(motion.t_start, motion.t_end, PLANAR_MIN_NODES))

@@ -59,6 +59,39 @@ def test_perch_job_loads_no_urdf_writer_nor_matplotlib(tmp_path):
     assert _loaded(_PERCH, env) == []
 
 
+def test_perch_command_loads_no_simulation_or_sweep_module(tmp_path):
+    # the parser holds the perch subcommand alone (not ground's integrator and actuation
+    # choices), and the job layer imports the ground job only for a ground job
+    env = {**os.environ, urdf_cache.CACHE_ENV: str(tmp_path / "cache")}
+    code = _PERCH + ("import sys\nassert not [m for m in sys.modules if m.startswith(("
+                     "'avianid.simulate', 'avianid.studies', 'avianid.jobs.ground'))], "
+                     "sorted(m for m in sys.modules if m.startswith('avianid.'))\n")
+    _loaded(code, env)
+
+
+def test_one_command_parser_is_that_command_of_the_whole_parser():
+    import argparse
+    import importlib
+
+    from avianid.cli import _COMMAND_MODULES, build_parser
+
+    def subcommands(parser):
+        (action,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        return action.choices
+
+    whole = subcommands(build_parser())
+    owners = {}
+    for name in _COMMAND_MODULES:
+        for command in importlib.import_module(f"avianid.cli.{name}").PARSERS:
+            owners[command] = name
+    assert sorted(owners) == sorted(whole)
+    for command in whole:
+        alone = subcommands(build_parser(command))
+        assert list(alone) == [command]
+        assert alone[command].format_help() == whole[command].format_help()
+    assert list(subcommands(build_parser("no-such-command"))) == list(whole)
+
+
 def test_every_public_name_resolves_to_its_module_object():
     import importlib
 

@@ -19,19 +19,25 @@ from ._common import Parser, number, print_json  # noqa: F401  (re-exported for 
 
 _COMMAND_MODULES = ("model_cmds", "kinematics_cmds", "runs", "replay_cmd", "studies_cmds", "export_cmds")
 
-
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``avianid`` parser: every subcommand, or with ``command`` (a subcommand's name)
+    that one alone, so that a command imports only the option choices it offers
+    (``perch`` none of the simulation's).  The command modules themselves are light: each
+    imports what its parsers offer inside the function adding them (its ``PARSERS``)."""
     import importlib
 
     p = Parser(prog="avianid", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
-    for name in _COMMAND_MODULES:
-        importlib.import_module(f"{__name__}.{name}").add_parsers(sub)
+    modules = [importlib.import_module(f"{__name__}.{name}") for name in _COMMAND_MODULES]
+    owner = next((m for m in modules if command in m.PARSERS), None)
+    for module in modules if owner is None else [owner]:
+        module.add_parsers(sub, only=None if owner is None else command)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv[0] if argv else None)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)

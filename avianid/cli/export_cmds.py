@@ -65,7 +65,7 @@ def _model_args(s) -> None:
     s.add_argument("--json", action="store_true")
 
 
-def add_parsers(sub) -> None:
+def _add_export_opensim(sub) -> None:
     s = sub.add_parser("export-opensim", help="OpenSim model (.osim) of a species, or of a "
                        "result with its coordinates (.mot), toe loads and an inverse-dynamics "
                        "setup")
@@ -81,6 +81,8 @@ def add_parsers(sub) -> None:
     _model_args(s)
     s.set_defaults(func=_cmd_export_opensim)
 
+
+def _add_export_mjcf(sub) -> None:
     s = sub.add_parser("export-mjcf", help="MuJoCo model (MJCF) of a species")
     s.add_argument("--species", required=True, metavar="NAME|PATH",
                    help="species name (among the bundled ones, --species-dir and "
@@ -88,3 +90,14 @@ def add_parsers(sub) -> None:
     s.add_argument("--out", required=True, help="MJCF file to write (FILE.xml)")
     _model_args(s)
     s.set_defaults(func=_cmd_export_mjcf)
+
+
+PARSERS = {"export-opensim": _add_export_opensim, "export-mjcf": _add_export_mjcf}
+"""Each subcommand of this module -> the function adding its parser."""
+
+
+def add_parsers(sub, only: str | None = None) -> None:
+    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
+    for name, add in PARSERS.items():
+        if only in (None, name):
+            add(sub)

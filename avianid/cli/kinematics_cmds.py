@@ -92,7 +92,7 @@ def _cmd_landmarks(args) -> int:
     return 0
 
 
-def add_parsers(sub) -> None:
+def _add_kinematics(sub) -> None:
     s = sub.add_parser("kinematics", help="check a kinematics file (and convert it to .mot)")
     s.add_argument("file")
     s.add_argument("--cutoff-hz", type=POSITIVE, default=None,
@@ -102,6 +102,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_kinematics)
 
+
+def _add_landmarks(sub) -> None:
     s = sub.add_parser("landmarks", help="digitised 2D landmarks or C3D markers -> joint angles "
                        "ready for perch/ground, with a segment-length (digitising error) check")
     s.add_argument("file")
@@ -132,3 +134,14 @@ def add_parsers(sub) -> None:
     s.add_argument("--out", help="write a kinematics CSV ready for perch/ground")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_landmarks)
+
+
+PARSERS = {"kinematics": _add_kinematics, "landmarks": _add_landmarks}
+"""Each subcommand of this module -> the function adding its parser."""
+
+
+def add_parsers(sub, only: str | None = None) -> None:
+    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
+    for name, add in PARSERS.items():
+        if only in (None, name):
+            add(sub)

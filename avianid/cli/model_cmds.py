@@ -61,7 +61,7 @@ def _cmd_stability_map(args) -> int:
     return 0
 
 
-def add_parsers(sub) -> None:
+def _add_info(sub) -> None:
     s = sub.add_parser("info", help="print a species' model: joints, DOFs, masses, lengths")
     s.add_argument("--species", default="guinea_fowl", metavar="NAME|PATH",
                    help="a species name (binomial, common name or TOML file name, among the "
@@ -73,6 +73,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_info)
 
+
+def _add_build_urdf(sub) -> None:
     s = sub.add_parser("build-urdf", help="regenerate urdf/*.urdf from data/species/*.toml")
     s.add_argument("species", nargs="*", help="species names (default: all bundled)")
     s.add_argument("--out", help="output directory (files are written only inside it)")
@@ -80,6 +82,8 @@ def add_parsers(sub) -> None:
                    help="write into the package's own urdf/ (the committed models)")
     s.set_defaults(func=_cmd_build_urdf)
 
+
+def _add_stability_map(sub) -> None:
     s = sub.add_parser("stability-map", help="figure 5: stable CoG range vs acceleration angle")
     s.add_argument("--y-ratio", type=POSITIVE, default=1.0, help="y'_B = CoG height / foot length")
     s.add_argument("--torque-ratio", type=number(-1e3, 1e3), default=0.0,
@@ -90,3 +94,14 @@ def add_parsers(sub) -> None:
     s.add_argument("--out", help="directory for CSV, JSON and the figure")
     s.add_argument("--force", action="store_true", help=FORCE_HELP)
     s.set_defaults(func=_cmd_stability_map)
+
+
+PARSERS = {"info": _add_info, "build-urdf": _add_build_urdf, "stability-map": _add_stability_map}
+"""Each subcommand of this module -> the function adding its parser."""
+
+
+def add_parsers(sub, only: str | None = None) -> None:
+    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
+    for name, add in PARSERS.items():
+        if only in (None, name):
+            add(sub)

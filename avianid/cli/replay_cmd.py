@@ -36,7 +36,7 @@ def _cmd_replay(args) -> int:
     return 0
 
 
-def add_parsers(sub) -> None:
+def _add_replay(sub) -> None:
     s = sub.add_parser("replay", help="meshcat replay of a perch or ground result directory")
     s.add_argument("result_dir", nargs="+",
                    help="result directories; the second and later are drawn as labelled ghosts")
@@ -49,3 +49,14 @@ def add_parsers(sub) -> None:
                    help="playback speed as a fraction of real time (0.1: slow motion); "
                         "default: --fps frames per second")
     s.set_defaults(func=_cmd_replay)
+
+
+PARSERS = {"replay": _add_replay}
+"""Each subcommand of this module -> the function adding its parser."""
+
+
+def add_parsers(sub, only: str | None = None) -> None:
+    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
+    for name, add in PARSERS.items():
+        if only in (None, name):
+            add(sub)

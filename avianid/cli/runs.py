@@ -207,12 +207,7 @@ def add_trial_args(s, job) -> None:
     s.add_argument("--force", action="store_true", help=FORCE_HELP)
 
 
-def add_parsers(sub) -> None:
-    from ..dynamics.actuation import ACTUATION_MODES
-    from ..dynamics.contact import FRICTION_LAWS, STIFFNESS_PRESETS_N_PER_M
-    from ..model.urdf import FOOT_MODELS
-    from ..simulate import INTEGRATOR_CHOICES
-
+def _add_perch(sub) -> None:
     s = sub.add_parser("perch", help="perch take-off: gripping force and torque by inverse "
                        "dynamics, CoP, stability windows")
     add_trial_args(s, "perch")
@@ -223,6 +218,13 @@ def add_parsers(sub) -> None:
     s.add_argument("--sample-step", type=POSITIVE, default=1e-3,
                    help="time step for the inverse dynamics [s]")
     s.set_defaults(func=_cmd_perch)
+
+
+def _add_ground(sub) -> None:
+    from ..dynamics.actuation import ACTUATION_MODES
+    from ..dynamics.contact import FRICTION_LAWS, STIFFNESS_PRESETS_N_PER_M
+    from ..model.urdf import FOOT_MODELS
+    from ..simulate import INTEGRATOR_CHOICES
 
     s = sub.add_parser("ground", help="ground take-off: forward simulation on compliant toe "
                        "springs (rocking, stutter, tipping, take-off)")
@@ -260,3 +262,14 @@ def add_parsers(sub) -> None:
                    help="with --wings: blade-element wing aerodynamics (still air) as external "
                    "forces (the trial needs wing motion: wing columns or x_wing_* metadata)")
     s.set_defaults(func=_cmd_ground)
+
+
+PARSERS = {"perch": _add_perch, "ground": _add_ground}
+"""Each subcommand of this module -> the function adding its parser."""
+
+
+def add_parsers(sub, only: str | None = None) -> None:
+    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
+    for name, add in PARSERS.items():
+        if only in (None, name):
+            add(sub)

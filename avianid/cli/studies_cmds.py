@@ -77,7 +77,7 @@ def _cmd_sweep(args) -> int:
         return run_from_args(args)
 
 
-def add_parsers(sub) -> None:
+def _add_reproduce(sub) -> None:
     s = sub.add_parser("reproduce", help="the whole paper on the bundled data: figures, CSV, "
                        "HTML replays and REPORT.md (the main job)")
     s.add_argument("--out", default="avianid-results", help="output directory")
@@ -87,6 +87,8 @@ def add_parsers(sub) -> None:
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=_cmd_reproduce)
 
+
+def _add_bench(sub) -> None:
     s = sub.add_parser("bench", help="measure the speed of the ground and perch jobs")
     s.add_argument("--json", action="store_true")
     s.add_argument("--repeats", type=number(1, 1000, integer=True), default=3)
@@ -106,6 +108,8 @@ def add_parsers(sub) -> None:
                    "rtol/atol, against the same runs at 1e-9 / 1e-11; a few minutes)")
     s.set_defaults(func=_cmd_bench)
 
+
+def _add_sweep(sub) -> None:
     from ..studies import sweep
     from ..studies.sweep import spec as sweep_spec
 
@@ -117,3 +121,14 @@ def add_parsers(sub) -> None:
                    help="allow a spec with more cases than the default limit "
                    f"({sweep_spec.MAX_CASES})")
     s.set_defaults(func=_cmd_sweep)
+
+
+PARSERS = {"reproduce": _add_reproduce, "bench": _add_bench, "sweep": _add_sweep}
+"""Each subcommand of this module -> the function adding its parser."""
+
+
+def add_parsers(sub, only: str | None = None) -> None:
+    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
+    for name, add in PARSERS.items():
+        if only in (None, name):
+            add(sub)

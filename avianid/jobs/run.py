@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .files import check_output
-from .ground import GroundJob, GroundOptions, ground_job
 from .perch import PerchJob, PerchOptions, perch_job
-from .result_dir import FiguresWriter, write_result
+
+if TYPE_CHECKING:  # the ground job and the result directory are imported when used
+    from .ground import GroundJob, GroundOptions
+    from .result_dir import FiguresWriter
 
 
 def run_job(options: PerchOptions | GroundOptions, *, out: str | Path | None = None,
@@ -24,8 +27,15 @@ def run_job(options: PerchOptions | GroundOptions, *, out: str | Path | None = N
     """
     if out:
         check_output(out, force=force)
-    job = perch_job(options) if isinstance(options, PerchOptions) else ground_job(options)
+    if isinstance(options, PerchOptions):
+        job = perch_job(options)
+    else:
+        from .ground import ground_job
+
+        job = ground_job(options)
     if out:
+        from .result_dir import write_result
+
         write_result(out, job, figures=figures, force=force)
     return job
 

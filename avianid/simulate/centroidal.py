@@ -300,7 +300,7 @@ class _Engine:
         if self.geo_const is None:
             geo = np.ascontiguousarray(frames[:, :nc, :4])
         else:
-            geo = np.broadcast_to(np.array(self.geo_const), (len(times), nc, 4))
+            geo = np.array(np.broadcast_to(np.array(self.geo_const), (len(times), nc, 4)))
         body_out = frames[:, nc, 4:6].copy() if (body and self.body_id is not None) else None
         return _Prescribed(p=p, geo=geo, qj=qj, vj=vj, body=body_out)
 

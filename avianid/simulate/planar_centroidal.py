@@ -67,11 +67,18 @@ def _planar_placement(placement) -> tuple[complex, float] | None:
 
 
 def planar_tree(model: pin.Model, frame_ids=()) -> PlanarTree | None:
-    """The planar tree of ``model`` (joint 1: the planar root, every later joint a
-    ``JointModelRZ`` with planar placements) and its frames ``frame_ids``, or None where
-    the model is not such a tree."""
-    if model.njoints < 2 or model.joints[1].shortname() != "JointModelComposite":
+    """The planar tree of ``model`` (joint 1: the planar root, three coordinates, whose
+    frame at zero coordinates turns about z only; every later joint a ``JointModelRZ``
+    below it with placements turning about z only) and its frames ``frame_ids`` (turning
+    about z only on their joints), or None where the model is not such a tree.  Whether
+    the root moves as (x, y, theta) is not asked: the quantities are taken with it at
+    rest at zero (:func:`avianid.simulate.inputs._check_planar_root` checks the rest)."""
+    if model.njoints < 2 or model.joints[1].nq != 3 or model.parents[1] != 0:
         return None
+    # the root's frame where the prescribed quantities are taken (root coordinates zero):
+    # its placement in the model and, inside a composite joint, the joints' own placements
+    data = model.createData()
+    pin.forwardKinematics(model, data, np.zeros(model.nq))
     offsets, angles, masses, levers, inertias = [], [], [], [], []
     parents, columns = [], []
     for j in range(1, model.njoints):
@@ -80,7 +87,7 @@ def planar_tree(model: pin.Model, frame_ids=()) -> PlanarTree | None:
                 return None
             parents.append(model.parents[j] - 1)
             columns.append(model.joints[j].idx_q - 3)
-        placement = _planar_placement(model.jointPlacements[j])
+        placement = _planar_placement(data.oMi[1] if j == 1 else model.jointPlacements[j])
         if placement is None:
             return None
         offsets.append(placement[0])
