@@ -35,7 +35,7 @@ angle change [deg]); "cog+" / "cog-": a shift of +-10 % of the foot length."""
 
 ADAPTIVE_FRICTION_LAWS = ("coulomb",)
 """Friction laws whose runs take the adaptive integrator (Dormand-Prince, contact events
-root-found; about 20 times faster than RK4 at 1e-5 s).  The Coulomb runs are compared
+root-found; about 10 times faster than RK4 at 1e-5 s).  The Coulomb runs are compared
 only with one another (the law's base run and its inertial variants) and printed only in
 the friction-law table and the causes, so nothing of theirs hinges on RK4.  Measured
 against RK4 at 1e-5 s: angles within 0.006 deg (RK4's own step halving moves the paper's
