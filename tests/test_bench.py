@@ -25,7 +25,7 @@ def test_bench_reports_every_headline_field_finite(quick_bench):
     assert len(bench.HEADLINE_FIELDS) == 16
     # the reproduction is timed only with --reproduce
     assert d["reproduce_wall_s"] is None and d["reproduce_rk4_jumps"] is None and "reproduce" not in d
-    for key in bench.HEADLINE_FIELDS[:14]:
+    for key in (k for k in bench.HEADLINE_FIELDS if not k.startswith("reproduce_")):
         assert isinstance(d[key], float) and math.isfinite(d[key]), key
         if not key.endswith("_error") and not key.endswith("_error_deg"):
             assert d[key] > 0, key
@@ -71,9 +71,22 @@ def test_reproduce_figure_is_one_fresh_run_in_rk4_jumps(tmp_path):
     write = ("-c", "import pathlib, sys; out = pathlib.Path(sys.argv[1]); out.mkdir(); "
              f"(out / 'REPORT.md').write_text('x'); pathlib.Path({str(marker)!r}).write_text(str(out))")
     r = bench_reproduce(0.5, command=write)
+    assert set(r) == {"reproduce_wall_s", "reproduce_rk4_jumps", "cpu_count"}
     assert r["reproduce_wall_s"] > 0
     assert r["reproduce_rk4_jumps"] == pytest.approx(r["reproduce_wall_s"] / 0.5)
     out = marker.read_text()
     assert out.endswith("reproduction") and not os.path.exists(out)  # removed after
     with pytest.raises(subprocess.CalledProcessError):
         bench_reproduce(0.5, command=("-c", "raise SystemExit(3)"))
+
+
+def test_reproduce_command_is_the_cli_s_and_its_line_is_printed(quick_bench):
+    from avianid.cli import build_parser
+    from avianid.studies.bench_reproduce import COMMAND
+
+    assert COMMAND[:2] == ("-m", "avianid")
+    args = build_parser(COMMAND[2]).parse_args([*COMMAND[2:], "some/folder"])
+    assert args.command == "reproduce" and args.quiet and args.out == "some/folder"
+    d = {**quick_bench, "reproduce": {"reproduce_wall_s": 30.0, "reproduce_rk4_jumps": 60.0,
+                                      "cpu_count": 2}}
+    assert "avianid reproduce: 30.0 s = 60.0 RK4 jumps (2 cores)" in bench.format_bench(d)

@@ -80,11 +80,9 @@ def test_one_command_parser_is_that_command_of_the_whole_parser():
         return action.choices
 
     whole = subcommands(build_parser())
-    owners = {}
-    for name in _COMMAND_MODULES:
-        for command in importlib.import_module(f"avianid.cli.{name}").PARSERS:
-            owners[command] = name
-    assert sorted(owners) == sorted(whole)
+    owned = [command for name in _COMMAND_MODULES
+             for command in importlib.import_module(f"avianid.cli.{name}").PARSERS]
+    assert owned == list(whole)  # each subcommand in one module, in the parser's order
     for command in whole:
         alone = subcommands(build_parser(command))
         assert list(alone) == [command]

@@ -5,8 +5,9 @@ Every subcommand prints a human summary, or one JSON object with ``--json``.  An
 stderr and exit status 2; nothing is written half-way (outputs go to a temporary
 directory that is moved into place only when complete).
 
-One module per group of subcommands; each has ``add_parsers(sub)`` and its ``_cmd_*``
-functions.  This module only builds the parser from them and maps errors to exit codes.
+One module per group of subcommands; each has ``PARSERS`` (subcommand -> the function
+adding its parser) and its ``_cmd_*`` functions.  This module only builds the parser
+from them and maps errors to exit codes.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from ._common import Parser, number, print_json  # noqa: F401  (re-exported for 
 
 _COMMAND_MODULES = ("model_cmds", "kinematics_cmds", "runs", "replay_cmd", "studies_cmds", "export_cmds")
 
+
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The ``avianid`` parser: every subcommand, or with ``command`` (a subcommand's name)
     that one alone, so that a command imports only the option choices it offers
@@ -28,10 +30,11 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
     p = Parser(prog="avianid", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
-    modules = [importlib.import_module(f"{__name__}.{name}") for name in _COMMAND_MODULES]
-    owner = next((m for m in modules if command in m.PARSERS), None)
-    for module in modules if owner is None else [owner]:
-        module.add_parsers(sub, only=None if owner is None else command)
+    adders = {name: add for module in _COMMAND_MODULES
+              for name, add in importlib.import_module(f"{__name__}.{module}").PARSERS.items()}
+    for name, add in adders.items():
+        if command not in adders or name == command:
+            add(sub)
     return p
 
 

@@ -93,11 +93,4 @@ def _add_export_mjcf(sub) -> None:
 
 
 PARSERS = {"export-opensim": _add_export_opensim, "export-mjcf": _add_export_mjcf}
-"""Each subcommand of this module -> the function adding its parser."""
-
-
-def add_parsers(sub, only: str | None = None) -> None:
-    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
-    for name, add in PARSERS.items():
-        if only in (None, name):
-            add(sub)
+"""Each subcommand of this module -> the function adding its parser to the subparsers."""

@@ -97,11 +97,4 @@ def _add_stability_map(sub) -> None:
 
 
 PARSERS = {"info": _add_info, "build-urdf": _add_build_urdf, "stability-map": _add_stability_map}
-"""Each subcommand of this module -> the function adding its parser."""
-
-
-def add_parsers(sub, only: str | None = None) -> None:
-    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
-    for name, add in PARSERS.items():
-        if only in (None, name):
-            add(sub)
+"""Each subcommand of this module -> the function adding its parser to the subparsers."""

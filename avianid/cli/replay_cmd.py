@@ -52,11 +52,4 @@ def _add_replay(sub) -> None:
 
 
 PARSERS = {"replay": _add_replay}
-"""Each subcommand of this module -> the function adding its parser."""
-
-
-def add_parsers(sub, only: str | None = None) -> None:
-    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
-    for name, add in PARSERS.items():
-        if only in (None, name):
-            add(sub)
+"""Each subcommand of this module -> the function adding its parser to the subparsers."""

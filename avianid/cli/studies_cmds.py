@@ -124,11 +124,4 @@ def _add_sweep(sub) -> None:
 
 
 PARSERS = {"reproduce": _add_reproduce, "bench": _add_bench, "sweep": _add_sweep}
-"""Each subcommand of this module -> the function adding its parser."""
-
-
-def add_parsers(sub, only: str | None = None) -> None:
-    """Add this module's subcommands to ``sub`` (all, or the one named ``only``)."""
-    for name, add in PARSERS.items():
-        if only in (None, name):
-            add(sub)
+"""Each subcommand of this module -> the function adding its parser to the subparsers."""

@@ -21,7 +21,7 @@ few dozen flops.  For a planar joint tree (the birds' legs) all nodes are comput
 once from planar kinematics (:mod:`avianid.simulate.planar_centroidal`); otherwise node
 by node with Pinocchio (``computeCentroidalMomentumTimeVariation``), where for
 out-of-plane joints (wings) only the z-components enter; the planar root takes up the
-rest.  The two routes agree to 1e-13 (tests).  :func:`root_acceleration_partitioned` is
+rest.  The two routes agree to rounding (tests).  :func:`root_acceleration_partitioned` is
 the textbook RNEA + CRBA partition; the tests check that the two agree.
 
 The run of this engine (integration loops, outputs) is :mod:`avianid.simulate.centroidal_run`.

@@ -20,7 +20,9 @@ omega_i, acceleration alpha_i, mass m_i and inertia J_i about its CoM (z axis):
 
 (h' drops the term -c' x sum m_i p_i' = -c' x m c' = 0).  :func:`planar_tree` returns None
 for any other model (wings with out-of-plane joints): the engine then asks Pinocchio node
-by node.  The tests compare both routes on the bundled birds to 1e-12.
+by node.  The two routes agree to rounding: the tests hold them to 1e-10 of each column's
+range on the guinea fowl and on test legs (measured: 2e-11 in the inertia's rate, which
+Pinocchio's route takes as a difference of two momentum rates; ~1e-15 elsewhere).
 """
 
 from __future__ import annotations

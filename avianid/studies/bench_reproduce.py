@@ -9,6 +9,7 @@ so that the figure compares like with like on a machine whose speed varies.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -19,12 +20,10 @@ COMMAND: tuple[str, ...] = ("-m", "avianid", "reproduce", "--quiet", "--out")
 
 
 def bench_reproduce(rk4_wall_s: float, command: tuple[str, ...] = COMMAND) -> dict:
-    """{"reproduce_wall_s", "reproduce_rk4_jumps", "workers"}: one timed run of
-    ``command`` with a temporary output folder appended (``rk4_wall_s``: the RK4 jump of
-    the same bench run [s]).  A failed run raises ``subprocess.CalledProcessError`` with
-    its output."""
-    import os
-
+    """{"reproduce_wall_s", "reproduce_rk4_jumps", "cpu_count"}: one timed run of
+    ``command`` with a temporary output folder appended (``rk4_wall_s``: the RK4 1e-5 s
+    run's wall time in the same bench run [s]).  A failed run raises
+    ``subprocess.CalledProcessError`` with its output."""
     with tempfile.TemporaryDirectory(prefix="avianid-bench-reproduce-") as tmp:
         t0 = time.perf_counter()
         subprocess.run([sys.executable, *command, str(Path(tmp) / "reproduction")], check=True,
