@@ -477,3 +477,40 @@ def test_convergence_and_stutter_bookkeeping_on_made_up_rows():
     assert summarise_findings(doc)["joint_springs"]["sagging"]["stutter_free_below_over_mgl"] is None
     doc["joint_compliance"][0] = spring(2.0, False)
     assert summarise_findings(doc)["joint_springs"]["sagging"]["stutter_free_below_over_mgl"] == 10.0
+
+
+@pytest.mark.parametrize("mode", ["pd", "elastic"])
+def test_driven_runs_output_samples_at_once_equal_the_per_sample_pass(ground_birds, mode, monkeypatch):
+    """PD and series-elastic joints on the float path: the output pass on all samples at
+    once (torque laws and contact loads on arrays, one stacked solve) against one engine
+    evaluation per sample, every series within 1e-11 of its largest magnitude (the root
+    accelerations within 1e-10: a stacked solve with the mass matrix against Pinocchio's
+    ABA, on massless leg links carrying only their small rotor inertia; 1.7e-11 measured);
+    the run itself (take-off, evaluations) is the same one."""
+    import importlib
+
+    from avianid.dynamics.actuation import Actuation
+    from avianid.jobs.ground import run_ground
+
+    run_module = importlib.import_module("avianid.simulate.multibody_run")
+    bird, _, motion = ground_birds
+    mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
+    act = Actuation.pd(1e4) if mode == "pd" else Actuation.elastic(10.0 * mgl)
+
+    def go():
+        return run_ground(bird, motion, "firm", SimulationSettings(integrator="adaptive"),
+                          actuation=act).simulation
+
+    fast = go()
+    monkeypatch.setattr(run_module._MultibodyRun, "_samples_at_once", run_module._MultibodyRun._samples)
+    slow = go()
+    for name in ("q", "v", "root_acceleration", "contact_position", "contact_force", "grf",
+                 "com_position", "com_velocity", "joint_torque", "cop_x"):
+        a, b = np.asarray(getattr(fast, name)), np.asarray(getattr(slow, name))
+        assert a.shape == b.shape, name
+        ok = np.isfinite(b)
+        assert np.array_equal(ok, np.isfinite(a)), name
+        tol = 1e-10 if name == "root_acceleration" else 1e-11
+        assert np.max(np.abs(a[ok] - b[ok])) <= tol * max(np.max(np.abs(b[ok])), 1e-300), name
+    assert fast.summary.dynamics_evaluations == slow.summary.dynamics_evaluations
+    assert fast.summary.take_off_speed_m_s == slow.summary.take_off_speed_m_s

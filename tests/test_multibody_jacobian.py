@@ -157,15 +157,16 @@ def test_jacobian_block_is_the_free_states_block_of_central_differences(ground_b
             assert np.max(np.abs(Jb[i] - Jd[row, K])) <= 1e-5 * scale + 1e-9, row
 
 
-@pytest.mark.parametrize("case", ["pd", "foot"])
+@pytest.mark.parametrize("case", ["pd", "elastic", "foot"])
 def test_closed_form_path_equals_the_pinocchio_route(ground_birds, case):
-    """The float path (planar closed-form kinematics, the foot's passive torques and contact
-    loads in floats) against the route through Pinocchio's kinematics and numpy torques:
-    state derivative, contact entries and exact Jacobian within 1e-12 (relative)."""
+    """The float path (planar closed-form kinematics, the torque laws (PD, series-elastic,
+    the foot's passive joints) and contact loads in floats) against the route through
+    Pinocchio's kinematics and numpy torques: state derivative, contact entries and exact
+    Jacobian within 1e-12 (relative)."""
     run, t0, s0 = _run(ground_birds, case)
     dyn = run.engine
     assert dyn.loads.kinematics is not None
-    assert (dyn._float_torques is not None) == (case == "foot")
+    assert dyn._float_torques is not None and run.vectorised_output
     states = list(_states(run, t0, s0, seed=4))
 
     def outputs():
@@ -184,3 +185,12 @@ def test_closed_form_path_equals_the_pinocchio_route(ground_birds, case):
         np.testing.assert_allclose(f1, f2, rtol=1e-12, atol=1e-12 * np.max(np.abs(f2)))
         np.testing.assert_allclose(a1, a2, rtol=1e-12, atol=1e-12 * np.max(np.abs(a2)))
         np.testing.assert_allclose(J1, J2, rtol=1e-12, atol=1e-12 * np.max(np.abs(J2)))
+
+
+def test_a_feed_forward_takes_the_array_route(ground_birds):
+    # the fixed-foot inverse dynamics of the feed-forward is not in the float torque laws
+    bird, _, motion = ground_birds
+    mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
+    got = integrate_arguments(bird, motion, "firm", actuation=Actuation.elastic(10.0 * mgl, feedforward=True))
+    run = got["run_class"](got["engine"], got["law"], got["settings"], 0.05)
+    assert run.engine.feedforward and run.engine._float_torques is None and not run.vectorised_output

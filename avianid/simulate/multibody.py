@@ -137,12 +137,13 @@ class _Dynamic:
             self.contacts.append((fid, jid, jid == 1))
         self.contact_joints = sorted({j for _, j, root in self.contacts if not root})
         self.loads = ContactLoads(m, self.contacts)
-        # the torque laws and the contact loads in floats where they are the passive joints'
-        # and the planar closed forms' (the articulated foot on prescribed legs)
+        # the torque laws and the contact loads in floats where the contact loads are the
+        # planar closed forms' and the torques the passive and driven joints' laws (set
+        # again in setup: a feed-forward takes the array route)
         self._passive_rows = tuple(zip(self.F_v.tolist(), self.F_k.tolist(), self.F_c.tolist(),
                                        self.F_rest.tolist(), strict=True))
-        self._float_torques = (self._passive_floats if not driven and self.loads.kinematics is not None
-                               else None)
+        self._driven_rows = ()
+        self._float_torques = self._law_floats if self.loads.kinematics is not None else None
         self.contact_joint_set = frozenset(self.contact_joints)
         self.fext = pin.StdVec_Force()
         for _ in range(m.njoints):
@@ -210,6 +211,11 @@ class _Dynamic:
             else:
                 self.C = per_joint_values(act.damping, self.driven_names, "damping")
         self.feedforward = bool(act.feedforward and self.driven_names)
+        self._driven_rows = tuple(zip(self.D_v.tolist(), self.D_r.tolist(), np.broadcast_to(
+            self.K, self.D_v.shape).tolist(), np.broadcast_to(self.C, self.D_v.shape).tolist(),
+            strict=True))
+        if self.feedforward:
+            self._float_torques = None
         self.qr0 = qr0[0]
         self.data_ff = m.createData()
         self.set_foot_pose(np.zeros(3))
@@ -250,10 +256,14 @@ class _Dynamic:
             tau[F] = passive_torque(q[F], v[F], self.F_k, self.F_c, self.F_rest)
         return tau
 
-    def _passive_floats(self, q, v) -> list:
-        """:meth:`torques` without driven joints, in floats (the same operations)."""
+    def _law_floats(self, q, v, qr, vr) -> list:
+        """:meth:`torques` without a feed-forward, in floats (the same operations)."""
         qq, vv = q.tolist(), v.tolist()
         tau = [0.0] * self.nv
+        if self._driven_rows:
+            qrr, vrr = qr.tolist(), vr.tolist()
+            for i, j, k, c in self._driven_rows:
+                tau[i] = k * (qrr[j] - qq[i]) + c * (vrr[j] - vv[i]) + 0.0
         for i, k, c, rest in self._passive_rows:
             tau[i] = -k * (qq[i] - rest) - c * vv[i]
         return tau
@@ -267,7 +277,7 @@ class _Dynamic:
             v[P_v] = vr[P_r]
         planar = self.external_forces is None
         if planar and self._float_torques is not None:
-            tau = np.array(self.loads.planar_torques(q, v, forces, aux, self._float_torques(q, v)))
+            tau = np.array(self.loads.planar_torques(q, v, forces, aux, self._float_torques(q, v, qr, vr)))
         else:
             tau = self.torques(q, v, qr, vr, ar)
             if self.loads.needs_forward_kinematics(planar):

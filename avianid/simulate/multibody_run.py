@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..conventions import ROOT_COORDINATES, G
-from ..dynamics.actuation import passive_torque, tracking_error_summary
+from ..dynamics.actuation import drive_torque, passive_torque, tracking_error_summary
 from ..dynamics.contact import ContactLaw
 from .events_root import switch_parameters
 from .monitor import start_run
@@ -187,10 +187,11 @@ class _MultibodyRun:
         return q_all, v_all, root_acc, pos, force, torque, external
 
     def _samples_at_once(self, S, QR, VR, AR):
-        """:meth:`_samples` for the engine's float path (passive joints on prescribed ones,
-        planar closed forms, no external forces): the torque laws and contact loads on all
-        samples at once, then per sample only RNEA and CRBA; the free accelerations from one
-        stacked solve, the joint torques rnea(q, v, a) = rnea(q, v, a_P) + M[:, U] a_U."""
+        """:meth:`_samples` for the engine's float path (planar closed forms, the torque
+        laws of driven (no feed-forward) and passive joints, no external forces): the torque
+        laws and contact loads on all samples at once, then per sample only RNEA and CRBA;
+        the free accelerations from one stacked solve, the joint torques
+        rnea(q, v, a) = rnea(q, v, a_P) + M[:, U] a_U."""
         dyn = self.engine
         m, d = dyn.model, dyn.data
         nv, n = self.nv, len(S)
@@ -201,6 +202,9 @@ class _MultibodyRun:
         base = np.zeros((n, nv))
         F = dyn._F_v
         base[:, F] = passive_torque(Q[:, F], V[:, F], dyn.F_k, dyn.F_c, dyn.F_rest)
+        if dyn.driven_names:  # no feed-forward on this route
+            D = dyn.D_v
+            base[:, D] = drive_torque(QR[:, dyn.D_r], VR[:, dyn.D_r], Q[:, D], V[:, D], dyn.K, dyn.C)
         tau, contact, aux = dyn.loads.planar_torques_arrays(Q, V, self.forces, base)
         A = np.zeros((n, nv))
         A[:, dyn._P_v] = AR[:, dyn._P_r]
