@@ -479,9 +479,9 @@ def test_convergence_and_stutter_bookkeeping_on_made_up_rows():
     assert summarise_findings(doc)["joint_springs"]["sagging"]["stutter_free_below_over_mgl"] == 10.0
 
 
-@pytest.mark.parametrize("mode", ["pd", "elastic"])
+@pytest.mark.parametrize("mode", ["pd", "elastic", "feed-forward"])
 def test_driven_runs_output_samples_at_once_equal_the_per_sample_pass(ground_birds, mode, monkeypatch):
-    """PD and series-elastic joints on the float path: the output pass on all samples at
+    """PD and series-elastic joints (with and without a feed-forward) on the float path: the output pass on all samples at
     once (torque laws and contact loads on arrays, one stacked solve) against one engine
     evaluation per sample, every series within 1e-11 of its largest magnitude (the root
     accelerations within 1e-10: a stacked solve with the mass matrix against Pinocchio's
@@ -495,7 +495,8 @@ def test_driven_runs_output_samples_at_once_equal_the_per_sample_pass(ground_bir
     run_module = importlib.import_module("avianid.simulate.multibody_run")
     bird, _, motion = ground_birds
     mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
-    act = Actuation.pd(1e4) if mode == "pd" else Actuation.elastic(10.0 * mgl)
+    act = {"pd": Actuation.pd(1e4), "elastic": Actuation.elastic(10.0 * mgl),
+           "feed-forward": Actuation.elastic(10.0 * mgl, feedforward=True)}[mode]
 
     def go():
         return run_ground(bird, motion, "firm", SimulationSettings(integrator="adaptive"),

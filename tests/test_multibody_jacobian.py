@@ -25,6 +25,7 @@ def _run(ground_birds, case: str, contact="firm"):
     mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
     b, kw = {"pd": (bird, {"actuation": Actuation.pd(1e4)}),
              "elastic": (bird, {"actuation": Actuation.elastic(10.0 * mgl)}),
+             "feed-forward": (bird, {"actuation": Actuation.elastic(10.0 * mgl, feedforward=True)}),
              "foot": (foot, simulation_options(foot="articulated"))}[case]
     got = integrate_arguments(b, motion, contact, **kw)
     run = got["run_class"](got["engine"], got["law"], got["settings"], 0.05)
@@ -57,7 +58,7 @@ def _states(run, t0, s0, n=4, seed=0):
         yield s, (r[0][0], r[1][0], r[2][0])
 
 
-@pytest.mark.parametrize("case", ["pd", "elastic", "foot"])
+@pytest.mark.parametrize("case", ["pd", "elastic", "feed-forward", "foot"])
 def test_jacobian_equals_central_differences(ground_birds, case):
     """Every row within 1e-5 of its largest entry (the differences' own noise is ~1e-7
     there: entries reach 1e9 /s^2 on the light foot), and ds/dt exactly the engine's."""
@@ -157,7 +158,7 @@ def test_jacobian_block_is_the_free_states_block_of_central_differences(ground_b
             assert np.max(np.abs(Jb[i] - Jd[row, K])) <= 1e-5 * scale + 1e-9, row
 
 
-@pytest.mark.parametrize("case", ["pd", "elastic", "foot"])
+@pytest.mark.parametrize("case", ["pd", "elastic", "feed-forward", "foot"])
 def test_closed_form_path_equals_the_pinocchio_route(ground_birds, case):
     """The float path (planar closed-form kinematics, the torque laws (PD, series-elastic,
     the foot's passive joints) and contact loads in floats) against the route through
@@ -185,12 +186,3 @@ def test_closed_form_path_equals_the_pinocchio_route(ground_birds, case):
         np.testing.assert_allclose(f1, f2, rtol=1e-12, atol=1e-12 * np.max(np.abs(f2)))
         np.testing.assert_allclose(a1, a2, rtol=1e-12, atol=1e-12 * np.max(np.abs(a2)))
         np.testing.assert_allclose(J1, J2, rtol=1e-12, atol=1e-12 * np.max(np.abs(J2)))
-
-
-def test_a_feed_forward_takes_the_array_route(ground_birds):
-    # the fixed-foot inverse dynamics of the feed-forward is not in the float torque laws
-    bird, _, motion = ground_birds
-    mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
-    got = integrate_arguments(bird, motion, "firm", actuation=Actuation.elastic(10.0 * mgl, feedforward=True))
-    run = got["run_class"](got["engine"], got["law"], got["settings"], 0.05)
-    assert run.engine.feedforward and run.engine._float_torques is None and not run.vectorised_output

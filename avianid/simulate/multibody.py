@@ -138,8 +138,8 @@ class _Dynamic:
         self.contact_joints = sorted({j for _, j, root in self.contacts if not root})
         self.loads = ContactLoads(m, self.contacts)
         # the torque laws and the contact loads in floats where the contact loads are the
-        # planar closed forms' and the torques the passive and driven joints' laws (set
-        # again in setup: a feed-forward takes the array route)
+        # planar closed forms' (the torques: the passive and driven joints' laws, a
+        # feed-forward included)
         self._passive_rows = tuple(zip(self.F_v.tolist(), self.F_k.tolist(), self.F_c.tolist(),
                                        self.F_rest.tolist(), strict=True))
         self._driven_rows = ()
@@ -214,8 +214,6 @@ class _Dynamic:
         self._driven_rows = tuple(zip(self.D_v.tolist(), self.D_r.tolist(), np.broadcast_to(
             self.K, self.D_v.shape).tolist(), np.broadcast_to(self.C, self.D_v.shape).tolist(),
             strict=True))
-        if self.feedforward:
-            self._float_torques = None
         self.qr0 = qr0[0]
         self.data_ff = m.createData()
         self.set_foot_pose(np.zeros(3))
@@ -256,14 +254,15 @@ class _Dynamic:
             tau[F] = passive_torque(q[F], v[F], self.F_k, self.F_c, self.F_rest)
         return tau
 
-    def _law_floats(self, q, v, qr, vr) -> list:
-        """:meth:`torques` without a feed-forward, in floats (the same operations)."""
+    def _law_floats(self, q, v, qr, vr, ar) -> list:
+        """:meth:`torques` in floats (the same operations)."""
         qq, vv = q.tolist(), v.tolist()
         tau = [0.0] * self.nv
         if self._driven_rows:
             qrr, vrr = qr.tolist(), vr.tolist()
-            for i, j, k, c in self._driven_rows:
-                tau[i] = k * (qrr[j] - qq[i]) + c * (vrr[j] - vv[i]) + 0.0
+            ff = self._feedforward(qr, vr, ar).tolist() if self.feedforward else [0.0] * len(qrr)
+            for n, (i, j, k, c) in enumerate(self._driven_rows):
+                tau[i] = k * (qrr[j] - qq[i]) + c * (vrr[j] - vv[i]) + ff[n]
         for i, k, c, rest in self._passive_rows:
             tau[i] = -k * (qq[i] - rest) - c * vv[i]
         return tau
@@ -277,7 +276,7 @@ class _Dynamic:
             v[P_v] = vr[P_r]
         planar = self.external_forces is None
         if planar and self._float_torques is not None:
-            tau = np.array(self.loads.planar_torques(q, v, forces, aux, self._float_torques(q, v, qr, vr)))
+            tau = np.array(self.loads.planar_torques(q, v, forces, aux, self._float_torques(q, v, qr, vr, ar)))
         else:
             tau = self.torques(q, v, qr, vr, ar)
             if self.loads.needs_forward_kinematics(planar):

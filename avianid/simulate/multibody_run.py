@@ -188,7 +188,7 @@ class _MultibodyRun:
 
     def _samples_at_once(self, S, QR, VR, AR):
         """:meth:`_samples` for the engine's float path (planar closed forms, the torque
-        laws of driven (no feed-forward) and passive joints, no external forces): the torque
+        laws of driven and passive joints, no external forces): the torque
         laws and contact loads on all samples at once, then per sample only RNEA and CRBA;
         the free accelerations from one stacked solve, the joint torques
         rnea(q, v, a) = rnea(q, v, a_P) + M[:, U] a_U."""
@@ -202,9 +202,11 @@ class _MultibodyRun:
         base = np.zeros((n, nv))
         F = dyn._F_v
         base[:, F] = passive_torque(Q[:, F], V[:, F], dyn.F_k, dyn.F_c, dyn.F_rest)
-        if dyn.driven_names:  # no feed-forward on this route
+        if dyn.driven_names:
             D = dyn.D_v
-            base[:, D] = drive_torque(QR[:, dyn.D_r], VR[:, dyn.D_r], Q[:, D], V[:, D], dyn.K, dyn.C)
+            ff = (np.array([dyn._feedforward(qr, vr, ar) for qr, vr, ar in zip(QR, VR, AR, strict=True)])
+                  if dyn.feedforward else 0.0)
+            base[:, D] = drive_torque(QR[:, dyn.D_r], VR[:, dyn.D_r], Q[:, D], V[:, D], dyn.K, dyn.C, ff)
         tau, contact, aux = dyn.loads.planar_torques_arrays(Q, V, self.forces, base)
         A = np.zeros((n, nv))
         A[:, dyn._P_v] = AR[:, dyn._P_r]
