@@ -481,8 +481,9 @@ def test_convergence_and_stutter_bookkeeping_on_made_up_rows():
 
 @pytest.mark.parametrize("mode", ["pd", "elastic", "feed-forward"])
 def test_driven_runs_output_samples_at_once_equal_the_per_sample_pass(ground_birds, mode, monkeypatch):
-    """PD and series-elastic joints (with and without a feed-forward) on the float path: the output pass on all samples at
-    once (torque laws and contact loads on arrays, one stacked solve) against one engine
+    """PD and series-elastic joints (with and without a feed-forward) on the float path:
+    the output pass on all samples at once (torque laws and contact loads on arrays, one
+    stacked solve) against one engine
     evaluation per sample, every series within 1e-11 of its largest magnitude (the root
     accelerations within 1e-10: a stacked solve with the mass matrix against Pinocchio's
     ABA, on massless leg links carrying only their small rotor inertia; 1.7e-11 measured);
