@@ -105,3 +105,23 @@ def run_cli(*argv):
 
     return subprocess.run([sys.executable, "-m", "avianid", *argv], capture_output=True,
                           text=True, cwd=ROOT, timeout=600)
+
+
+OUTPUT_SERIES = ("q", "v", "root_acceleration", "contact_position", "contact_force", "grf",
+                 "com_position", "com_velocity", "joint_torque", "cop_x")
+"""The time series of a run's result that its output pass computes."""
+
+
+def assert_output_series_close(fast, slow, rtol: float = 1e-11, rtols: dict | None = None) -> None:
+    """Every :data:`OUTPUT_SERIES` of the results ``fast`` and ``slow`` of one run (two
+    output passes): same shape, same non-finite entries, and within ``rtol`` (``rtols``:
+    per series) of the series' largest magnitude."""
+    import numpy as np
+
+    for name in OUTPUT_SERIES:
+        a, b = np.asarray(getattr(fast, name)), np.asarray(getattr(slow, name))
+        assert a.shape == b.shape, name
+        ok = np.isfinite(b)
+        assert np.array_equal(ok, np.isfinite(a)), name
+        tol = (rtols or {}).get(name, rtol)
+        assert np.max(np.abs(a[ok] - b[ok])) <= tol * max(np.max(np.abs(b[ok])), 1e-300), name

@@ -493,6 +493,8 @@ def test_driven_runs_output_samples_at_once_equal_the_per_sample_pass(ground_bir
     from avianid.dynamics.actuation import Actuation
     from avianid.jobs.ground import run_ground
 
+    from .conftest import assert_output_series_close
+
     run_module = importlib.import_module("avianid.simulate.multibody_run")
     bird, _, motion = ground_birds
     mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
@@ -506,13 +508,6 @@ def test_driven_runs_output_samples_at_once_equal_the_per_sample_pass(ground_bir
     fast = go()
     monkeypatch.setattr(run_module._MultibodyRun, "_samples_at_once", run_module._MultibodyRun._samples)
     slow = go()
-    for name in ("q", "v", "root_acceleration", "contact_position", "contact_force", "grf",
-                 "com_position", "com_velocity", "joint_torque", "cop_x"):
-        a, b = np.asarray(getattr(fast, name)), np.asarray(getattr(slow, name))
-        assert a.shape == b.shape, name
-        ok = np.isfinite(b)
-        assert np.array_equal(ok, np.isfinite(a)), name
-        tol = 1e-10 if name == "root_acceleration" else 1e-11
-        assert np.max(np.abs(a[ok] - b[ok])) <= tol * max(np.max(np.abs(b[ok])), 1e-300), name
+    assert_output_series_close(fast, slow, rtols={"root_acceleration": 1e-10})
     assert fast.summary.dynamics_evaluations == slow.summary.dynamics_evaluations
     assert fast.summary.take_off_speed_m_s == slow.summary.take_off_speed_m_s

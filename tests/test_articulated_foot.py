@@ -28,6 +28,8 @@ from avianid.model import (
 from avianid.simulate import SimulationSettings, articulated_foot_joints, simulate
 from avianid.studies.sweep import synthetic_motion
 
+from .conftest import assert_output_series_close
+
 THREE = ARTICULATED_FOOT_CONTACTS
 TWO = (FRAME_REAR_TOE, FRAME_FRONT_TOE)
 SETTINGS = SimulationSettings(integrator="adaptive", t_end_s=0.1)
@@ -360,13 +362,7 @@ def test_output_samples_at_once_equal_the_per_sample_pass(articulated, motion, m
     assert calls == [1]
     monkeypatch.setattr(run_module._MultibodyRun, "_samples_at_once", run_module._MultibodyRun._samples)
     slow = go()
-    for name in ("q", "v", "root_acceleration", "contact_position", "contact_force", "grf",
-                 "com_position", "com_velocity", "joint_torque", "cop_x"):
-        a, b = np.asarray(getattr(fast, name)), np.asarray(getattr(slow, name))
-        assert a.shape == b.shape, name
-        ok = np.isfinite(b)
-        assert np.array_equal(ok, np.isfinite(a)), name
-        assert np.max(np.abs(a[ok] - b[ok])) <= 1e-11 * max(np.max(np.abs(b[ok])), 1e-300), name
+    assert_output_series_close(fast, slow)
     assert fast.summary.take_off_speed_m_s == pytest.approx(slow.summary.take_off_speed_m_s, rel=1e-12)
     assert fast.summary.take_off_angle_deg == pytest.approx(slow.summary.take_off_angle_deg, abs=1e-10)
     assert [e.kind for e in fast.events] == [e.kind for e in slow.events]
