@@ -243,28 +243,34 @@ class _Dynamic:
         return pin.rnea(self.model, self.data_ff, q, v, a)[self.D_v]
 
     def torques(self, q, v, qr, vr, ar) -> np.ndarray:
-        """Joint torques of the torque laws (nv,), root entries zero."""
-        tau = np.zeros(self.nv)
+        """Joint torques of the torque laws, root entries zero: (nv,) at one state (q, v
+        (nv,), the motion's qr, vr, ar then), or (n, nv) at n states (each argument with a
+        leading axis of n)."""
+        tau = np.zeros(np.shape(q))
         if self.driven_names:
             D, Dr = self.D_v, self.D_r
-            ff = self._feedforward(qr, vr, ar) if self.feedforward else 0.0
-            tau[D] = drive_torque(qr[Dr], vr[Dr], q[D], v[D], self.K, self.C, ff)
+            ff = 0.0
+            if self.feedforward:
+                ff = (self._feedforward(qr, vr, ar) if np.ndim(q) == 1 else
+                      np.array([self._feedforward(*ref) for ref in zip(qr, vr, ar, strict=True)]))
+            tau[..., D] = drive_torque(qr[..., Dr], vr[..., Dr], q[..., D], v[..., D], self.K, self.C, ff)
         if self.passive_names:
             F = self._F_v
-            tau[F] = passive_torque(q[F], v[F], self.F_k, self.F_c, self.F_rest)
+            tau[..., F] = passive_torque(q[..., F], v[..., F], self.F_k, self.F_c, self.F_rest)
         return tau
 
     def _law_floats(self, q, v, qr, vr, ar) -> list:
-        """:meth:`torques` in floats (the same operations)."""
+        """:meth:`torques` at one state in floats (the same laws on Python floats: for a few
+        joints numpy's call overhead costs more than the arithmetic)."""
         qq, vv = q.tolist(), v.tolist()
         tau = [0.0] * self.nv
         if self._driven_rows:
             qrr, vrr = qr.tolist(), vr.tolist()
             ff = self._feedforward(qr, vr, ar).tolist() if self.feedforward else [0.0] * len(qrr)
             for n, (i, j, k, c) in enumerate(self._driven_rows):
-                tau[i] = k * (qrr[j] - qq[i]) + c * (vrr[j] - vv[i]) + ff[n]
+                tau[i] = drive_torque(qrr[j], vrr[j], qq[i], vv[i], k, c, ff[n])
         for i, k, c, rest in self._passive_rows:
-            tau[i] = -k * (qq[i] - rest) - c * vv[i]
+            tau[i] = passive_torque(qq[i], vv[i], k, c, rest)
         return tau
 
     def evaluate(self, q, v, qr, vr, ar, forces, aux):

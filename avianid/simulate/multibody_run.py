@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..conventions import ROOT_COORDINATES, G
-from ..dynamics.actuation import drive_torque, passive_torque, tracking_error_summary
+from ..dynamics.actuation import tracking_error_summary
 from ..dynamics.contact import ContactLaw
 from .events_root import switch_parameters
 from .monitor import start_run
@@ -199,14 +199,7 @@ class _MultibodyRun:
         V = S[:, nv:].copy()
         Q[:, dyn._P_v] = QR[:, dyn._P_r]
         V[:, dyn._P_v] = VR[:, dyn._P_r]
-        base = np.zeros((n, nv))
-        F = dyn._F_v
-        base[:, F] = passive_torque(Q[:, F], V[:, F], dyn.F_k, dyn.F_c, dyn.F_rest)
-        if dyn.driven_names:
-            D = dyn.D_v
-            ff = (np.array([dyn._feedforward(qr, vr, ar) for qr, vr, ar in zip(QR, VR, AR, strict=True)])
-                  if dyn.feedforward else 0.0)
-            base[:, D] = drive_torque(QR[:, dyn.D_r], VR[:, dyn.D_r], Q[:, D], V[:, D], dyn.K, dyn.C, ff)
+        base = dyn.torques(Q, V, QR, VR, AR)
         tau, contact, aux = dyn.loads.planar_torques_arrays(Q, V, self.forces, base)
         A = np.zeros((n, nv))
         A[:, dyn._P_v] = AR[:, dyn._P_r]
