@@ -568,3 +568,45 @@ def test_figures_for_job_writes_each_jobs_files(perch_pair, ground_runs, tmp_pat
         plots.figures_for_job("perch_take_off", tmp_path)
     with pytest.raises(InputError, match="bird"):
         plots.figures_for_job("ground", tmp_path, result=runs["soft"])
+
+
+def test_axes_title_draws_what_matplotlibs_automatic_placement_draws(ground_runs, tmp_path,
+                                                                     monkeypatch):
+    """The fixed titles (no measuring of tick labels at each draw) against matplotlib's
+    automatic placement on the eight-panel ground figure: the same pixels."""
+    from PIL import Image
+
+    from avianid.viz import plots_ground
+
+    bird, runs = ground_runs
+    plots.save_figure(plots.plot_ground_jump(runs, bird), tmp_path / "fixed.png")
+    monkeypatch.setattr(plots_ground, "axes_title", lambda ax, text, **kw: ax.set_title(text, **kw))
+    fig = plots.plot_ground_jump(runs, bird)
+    assert all(ax._autotitlepos is not False for ax in fig.axes)  # automatic placement
+    plots.save_figure(fig, tmp_path / "automatic.png")
+    with Image.open(tmp_path / "fixed.png") as a, Image.open(tmp_path / "automatic.png") as b:
+        assert a.size == b.size
+        assert np.array_equal(np.asarray(a), np.asarray(b))
+
+
+def test_axes_title_leaves_no_offset_text_under_the_title():
+    """Where matplotlib would print an offset above the y axis (values 1e6 + mm), the
+    titled axes prints plain tick labels instead, so the fixed title has nothing to clear."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from avianid.viz._mpl import axes_title
+
+    def offset_text(titled: bool) -> str:
+        fig = Figure(figsize=(4.0, 3.0), layout="constrained")
+        ax = fig.add_subplot()
+        ax.plot([0.0, 1.0], [1e6, 1e6 + 1e-3])
+        if titled:
+            axes_title(ax, "a title", loc="left")
+        else:
+            ax.set_title("a title", loc="left")
+        FigureCanvasAgg(fig).draw()
+        return ax.yaxis.offsetText.get_text()
+
+    assert offset_text(titled=False)  # the case is one that has an offset text
+    assert offset_text(titled=True) == ""

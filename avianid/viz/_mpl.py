@@ -126,6 +126,24 @@ def _png_cropped(fig: Figure, dpi: int):
     return Image.fromarray(rgba, "RGBA")
 
 
+def axes_title(ax, text: str, **kwargs):
+    """``ax.set_title(text, **kwargs)`` at the title's fixed place, the top of the axes
+    plus the pad, with plain y tick labels (no offset or multiplier text above the axis).
+
+    matplotlib places a title automatically unless it is given its height: at every draw
+    it measures the y tick labels of the axes and of its siblings to clear the y axis'
+    offset text, which was a fifth of the drawing of the eight-panel ground figure
+    (measured).  None of these figures has ticks, a label or an axis above its axes, and
+    with plain y tick labels there is no offset text, so the automatic place is this one:
+    the same pixels (tests/test_viz_plots.py; the reproduction's ten figures came out
+    byte-identical, measured)."""
+    from matplotlib.ticker import ScalarFormatter
+
+    if isinstance(ax.yaxis.get_major_formatter(), ScalarFormatter):
+        ax.ticklabel_format(axis="y", style="plain", useOffset=False)
+    return ax.set_title(text, y=1.0, **kwargs)
+
+
 def _finish(fig: Figure, path: PathLike | None) -> Figure:
     if path is not None:
         save_figure(fig, path)

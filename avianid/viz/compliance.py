@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ._mpl import Figure, save_figure
+from ._mpl import Figure, axes_title, save_figure
 
 
 def _column(entries, key):
@@ -61,17 +61,17 @@ def plot_joint_compliance(doc: dict, path: str | Path | None = None) -> Figure:
     ax.set_yticks([0, 1], ["no", "yes"])
     ax.set_ylim(-0.2, 1.3)
     ax.set_ylabel("stutter")
-    ax.set_title("series-elastic joints: stutter")
+    axes_title(ax, "series-elastic joints: stutter")
     ax = axs[0, 1]
     ax.axhline(
         rigid["peak_vertical_force_over_weight"], ls=":", color="k", gid="peak:rigid", label="rigid model"
     )
     ax.set_ylabel("F_y / m g")
-    ax.set_title("peak vertical ground force")
+    axes_title(ax, "peak vertical ground force")
     ax = axs[1, 0]
     ax.axhline(0.0, ls=":", color="k")
     ax.set_ylabel("change from the rigid model")
-    ax.set_title("cost in take-off speed and angle")
+    axes_title(ax, "cost in take-off speed and angle")
     for ax in (axs[0, 0], axs[0, 1], axs[1, 0]):
         ax.set_xscale("log")
         ax.set_xlabel("joint stiffness / (m g L_max) [1/rad]")
@@ -90,7 +90,7 @@ def plot_joint_compliance(doc: dict, path: str | Path | None = None) -> Figure:
     ax.axhline(1.0, ls=":", color="0.5")
     ax.set_xscale("log")
     ax.set_xlabel("foot-joint stiffness [N m/rad]")
-    ax.set_title("articulated foot (kinematic leg)")
+    axes_title(ax, "articulated foot (kinematic leg)")
     ax.legend(fontsize=8)
     if path is not None:
         save_figure(fig, path)

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..jobs.force_plate import ForcePlateComparison
-from ._mpl import WITH_WINGS_COLOUR, Figure, PathLike, _finish
+from ._mpl import WITH_WINGS_COLOUR, Figure, PathLike, _finish, axes_title
 
 FORCE_PLATE_FIGURE = "force_plate"
 """Stem of the overlay figure a perch or ground job writes with ``--force-plate``."""
@@ -56,7 +56,7 @@ def plot_force_plate(comparison: ForcePlateComparison, *, title: str | None = No
                 gid=f"{key}:predicted")
         ax.set_xlabel("t [s]")
         ax.set_ylabel(ylabel)
-        ax.set_title(heading, fontsize=9)
+        axes_title(ax, heading, fontsize=9)
         if np.all(np.isnan(pred)) and meas is None:
             ax.text(0.5, 0.5, "no CoP", transform=ax.transAxes, ha="center")
     axes[0].legend(fontsize=8)

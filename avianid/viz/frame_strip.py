@@ -35,6 +35,7 @@ from ._mpl import (
     _finish,
     _series,
     _xy,
+    axes_title,
     to_rgba,
 )
 
@@ -271,7 +272,7 @@ def plot_frame_strip(bird: BirdModel, times, configurations, com, net_accelerati
     ax.set_axis_off()
     fig.legend(handles=_legend_handles(), loc="outside lower center", ncols=4, fontsize=8,
                frameon=False)
-    ax.set_title(title or f"{morph.name.replace('_', ' ')}: frames every "
+    axes_title(ax, title or f"{morph.name.replace('_', ' ')}: frames every "
                  f"{np.mean(np.diff(t)) if k > 1 else 0.0:.3f} s (arrow: 1 g = "
                  f"{arrow_scale_s2 * G * 1e3:.0f} mm)", fontsize=9)
     return _finish(fig, path)

@@ -26,6 +26,7 @@ from ._mpl import (
     PathLike,
     _finish,
     _labelled,
+    axes_title,
 )
 from .frame_strip import _frame_indices, _legend_handles, _window_patches
 
@@ -92,7 +93,7 @@ def plot_stability_map(maps: StabilityMap | Sequence[StabilityMap] | Mapping[str
     ax.set_xlabel(r"CoG fore-aft position $x'_B = x_B / x_C$ [-]")
     ax.set_ylabel(r"acceleration angle $\theta$ [deg]")
     ys = sorted({m.y_ratio for _, m in pairs})
-    ax.set_title(f"Stability map, $y'_B$ = {', '.join(f'{y:g}' for y in ys)}", pad=14)
+    axes_title(ax, f"Stability map, $y'_B$ = {', '.join(f'{y:g}' for y in ys)}", pad=14)
     ax.legend(loc="lower right", fontsize=8)
     return _finish(fig, path)
 
@@ -177,7 +178,7 @@ def plot_toe_off_1d(results: Jump1DResult | SpringJumpResult
         ax.set_xticks([])
         ax.set_ylabel("height [m]")
         when = ", ".join(f"{v:.3f}" for v in offs) or "none"
-        ax.set_title(f"{name}\nframes every {t[idx[1]] - t[idx[0]]:.3f} s; toe-off at t = "
+        axes_title(ax, f"{name}\nframes every {t[idx[1]] - t[idx[0]]:.3f} s; toe-off at t = "
                      f"{when} s", fontsize=9)
 
         ax = axes[1, c]
@@ -288,7 +289,7 @@ def plot_planar_tipping(results: Mapping[str, PlanarJumpResult],
             state = "no tipping"
         else:
             state = f"tips {r.tipping_direction} at t = {r.tipping_time:.3f} s"
-        ax.set_title(f"{label}\n{state}", fontsize=9)
+        axes_title(ax, f"{label}\n{state}", fontsize=9)
 
         ax = axes[1, c]
         ax.axhline(0.0, color="k", linestyle="--", linewidth=1.0)

@@ -20,6 +20,7 @@ from ._mpl import (
     Figure,
     PathLike,
     _finish,
+    axes_title,
 )
 from .frame_strip import (
     _concat_windows,
@@ -125,7 +126,7 @@ def plot_ground_jump(results: Mapping[str, Any], bird: BirdModel, *,
                              markeredgecolor="k", markersize=6, zorder=5,
                              gid=f"take_off:{key}:{label}")
     for ax, (title, _) in zip(axes, titles, strict=True):
-        ax.set_title(title, fontsize=9, loc="left")
+        axes_title(ax, title, fontsize=9, loc="left")
     for ax in axes[-2:]:
         ax.set_xlabel(r"$t / T_{t\mathrm{-off}}$ [-]")
     axes[0].legend(fontsize=8, title="circles: take-off", title_fontsize=7)
