@@ -90,3 +90,13 @@ def test_reproduce_command_is_the_cli_s_and_its_line_is_printed(quick_bench):
     d = {**quick_bench, "reproduce": {"reproduce_wall_s": 30.0, "reproduce_rk4_jumps": 60.0,
                                       "cpu_count": 2}}
     assert "avianid reproduce: 30.0 s = 60.0 RK4 jumps (2 cores)" in bench.format_bench(d)
+
+
+def test_best_of_interleaved_takes_the_calls_in_turn():
+    """One call of each function per round, the rounds in order, each best its own."""
+    calls = []
+    fns = {"a": lambda: calls.append("a") or len(calls), "b": lambda: calls.append("b") or -len(calls)}
+    out = bench.best_of_interleaved(fns, 3)
+    assert calls == ["a", "b"] * 3
+    assert out["a"][1] == 5 and out["b"][1] == -6  # the last call's result
+    assert all(math.isfinite(w) and w >= 0.0 for w, _ in out.values())

@@ -15,7 +15,9 @@
   evaluations and the take-off change from the kinematic run.
 
 The machine is shared and noisy: compare ratios within one run, not absolute numbers
-across runs.  Each timing is the best of ``repeats`` runs.
+across runs.  Each timing is the best of ``repeats`` runs; RK4, the adaptive run and the
+dynamic runs are timed in turn, one of each per round (:func:`best_of_interleaved`), so the
+ratios between them come from the same stretch of time.
 """
 
 from __future__ import annotations
@@ -39,7 +41,27 @@ def best_of(fn, repeats: int):
     return best, out
 
 
-def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dict:
+def best_of_interleaved(fns: dict, repeats: int) -> dict:
+    """{name: (the shortest wall time of ``repeats`` calls of ``fns[name]`` [s], the last
+    call's result)}, the calls taken in turn, one of each per round: every best then comes
+    from the same stretch of time, so their ratios do not depend on which function ran while
+    the shared machine was fast (its speed drifts about twofold within minutes)."""
+    best = dict.fromkeys(fns, float("inf"))
+    last = dict.fromkeys(fns)
+    for _ in range(repeats):
+        for name, fn in fns.items():
+            t0 = time.perf_counter()
+            last[name] = fn()
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return {name: (best[name], last[name]) for name in fns}
+
+
+def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"], *,
+                 dynamic: bool = False) -> dict:
+    """RK4 at 1e-5 s and the adaptive integrator on the firm-ground trial against RK4 at
+    2.5e-6 s.  dynamic: also the dynamic runs (:func:`dynamic_cases`), timed in the same
+    rounds as the two kinematic runs (:func:`best_of_interleaved`) and reported under
+    "dynamic" as :func:`bench_dynamic` reports them."""
     bird = load_bird("guinea_fowl", "ground", wings=False)
     motion = load_trial(trial, wings=False, limits=bird.joint_limits()).motion
 
@@ -47,15 +69,18 @@ def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dic
         return run_ground(bird, motion, "firm", SimulationSettings(**kw)).simulation.summary
 
     ref = run(integrator="rk4", dt_s=2.5e-6)
-    rk4_wall, rk4 = best_of(lambda: run(integrator="rk4", dt_s=1e-5), repeats)
-    fast_wall, fast = best_of(lambda: run(integrator="adaptive"), repeats)
+    fns = {"rk4": lambda: run(integrator="rk4", dt_s=1e-5), "fast": lambda: run(integrator="adaptive")}
+    if dynamic:
+        fns.update(dynamic_cases(trial))
+    timed = best_of_interleaved(fns, repeats)
+    (rk4_wall, rk4), (fast_wall, fast) = timed.pop("rk4"), timed.pop("fast")
 
     def errors(s):
         return (abs(s.take_off_speed_m_s / ref.take_off_speed_m_s - 1),
                 abs(s.take_off_angle_deg - ref.take_off_angle_deg))
 
     e_rk4, e_fast = errors(rk4), errors(fast)
-    return {
+    out = {
         "trial": trial, "stiffness": "firm",
         "reference": {"integrator": "rk4", "dt_s": 2.5e-6,
                       "take_off_speed_m_s": ref.take_off_speed_m_s,
@@ -68,33 +93,40 @@ def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dic
         "fast_speedup_vs_rk4": rk4_wall / fast_wall,
         "fast_take_off_speed_rel_error": e_fast[0], "fast_take_off_angle_error_deg": e_fast[1],
     }
+    if dynamic:
+        out["dynamic"] = _dynamic_report(timed, fast)
+    return out
+
+
+def dynamic_cases(trial: str = DEFAULT_TRIALS["ground"]) -> dict:
+    """{name: run() -> the simulation summary} of the bench's dynamic runs on ``trial`` with
+    the adaptive (Radau IIA) integrator at its default tolerances: PD joints (K_p = 1e4
+    N m/rad), series-elastic joints (10 m g L_max per rad) and the articulated foot, on firm
+    ground (:func:`avianid.studies.precision_dynamic.dynamic_cases`, the same runs over
+    tolerances)."""
+    from .precision_dynamic import dynamic_cases as cases_over_settings
+
+    st = SimulationSettings(integrator="adaptive")
+    return {name: (lambda run=run: run(st)) for name, run in cases_over_settings(trial).items()}
+
+
+def _dynamic_report(timed: dict, kin) -> dict:
+    """{name: wall time, evaluations, take-off change from the kinematic run's summary
+    ``kin``, stutter} from :func:`best_of_interleaved`'s timings of the dynamic cases."""
+    return {name: {"wall_s": wall, "dynamics_evaluations": s.dynamics_evaluations,
+                   "take_off_speed_change": s.take_off_speed_m_s / kin.take_off_speed_m_s - 1,
+                   "take_off_angle_change_deg": s.take_off_angle_deg - kin.take_off_angle_deg,
+                   "stutter": s.stutter}
+            for name, (wall, s) in timed.items()}
 
 
 def bench_dynamic(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dict:
-    from ..conventions import G
-    from ..dynamics.actuation import Actuation
-    from ..jobs.ground import simulation_options
-
+    """The dynamic runs alone (:func:`dynamic_cases`), timed in turn, with their take-off
+    change from the kinematic run (adaptive integrator)."""
     bird = load_bird("guinea_fowl", "ground", wings=False)
-    foot = load_bird("guinea_fowl", "ground", wings=False, foot="articulated")
     motion = load_trial(trial, wings=False, limits=bird.joint_limits()).motion
-    st = SimulationSettings(integrator="adaptive")
-    kin = run_ground(bird, motion, "firm", st).simulation.summary
-    mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
-    cases = {
-        "pd_kp_1e4": (bird, {"actuation": Actuation.pd(1e4)}),
-        "elastic_10_mgl": (bird, {"actuation": Actuation.elastic(10.0 * mgl)}),
-        "articulated_foot": (foot, simulation_options(foot="articulated")),
-    }
-    out = {}
-    for name, (b, kw) in cases.items():
-        wall, s = best_of(lambda b=b, kw=kw: run_ground(b, motion, "firm", st, **kw).simulation.summary,
-                        repeats)
-        out[name] = {"wall_s": wall, "dynamics_evaluations": s.dynamics_evaluations,
-                     "take_off_speed_change": s.take_off_speed_m_s / kin.take_off_speed_m_s - 1,
-                     "take_off_angle_change_deg": s.take_off_angle_deg - kin.take_off_angle_deg,
-                     "stutter": s.stutter}
-    return out
+    kin = run_ground(bird, motion, "firm", SimulationSettings(integrator="adaptive")).simulation.summary
+    return _dynamic_report(best_of_interleaved(dynamic_cases(trial), repeats), kin)
 
 
 def bench_inverse(repeats: int = 5, trial: str = DEFAULT_TRIALS["perch"]) -> dict:
@@ -134,7 +166,8 @@ def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
     from .bench_startup import bench_startup
 
     out = dict.fromkeys(HEADLINE_FIELDS)
-    g = bench_ground(repeats)
+    g = bench_ground(repeats, dynamic=dynamic)
+    dyn = g.pop("dynamic", None)
     inv = bench_inverse(max(repeats, 3))
     out.update({k: g[k] for k in ("rk4_wall_s", "rk4_us_per_evaluation", "fast_wall_s",
                                   "fast_speedup_vs_rk4", "fast_take_off_speed_rel_error",
@@ -156,7 +189,7 @@ def run_bench(*, sweep: bool = True, repeats: int = 3, dynamic: bool = True,
         out["sweep_cases_per_s_per_worker"] = next(
             r["cases_per_s_per_worker"] for r in sw["runs"] if r["workers"] == 1)
     if dynamic:
-        out["dynamic"] = bench_dynamic(repeats)
+        out["dynamic"] = dyn
         out.update({k: out["dynamic"][name]["wall_s"] for k, name in _DYNAMIC_FIELDS.items()})
     if reproduce:
         from .bench_reproduce import bench_reproduce

@@ -26,8 +26,9 @@ ATOLS: tuple[float, ...] = (1e-7, 1e-6, 1e-5)
 REFERENCE_TOLERANCES = (1e-9, 1e-11)
 
 
-def dynamic_cases():
-    """{name: run(settings) -> the simulation summary} of the bench's three dynamic runs."""
+def dynamic_cases(trial: str | None = None):
+    """{name: run(settings) -> the simulation summary} of the bench's three dynamic runs on
+    ``trial`` (None: the bundled ground trial)."""
     from ..conventions import G
     from ..dynamics.actuation import Actuation
     from ..jobs.ground import run_ground, simulation_options
@@ -36,7 +37,8 @@ def dynamic_cases():
 
     bird = load_bird("guinea_fowl", "ground", wings=False)
     foot = load_bird("guinea_fowl", "ground", wings=False, foot="articulated")
-    motion = load_trial(DEFAULT_TRIALS["ground"], wings=False, limits=bird.joint_limits()).motion
+    motion = load_trial(DEFAULT_TRIALS["ground"] if trial is None else trial, wings=False,
+                        limits=bird.joint_limits()).motion
     mgl = bird.total_mass_kg * G * bird.morphology.leg_length_max_m
     options = {"pd_kp_1e4": (bird, {"actuation": Actuation.pd(1e4)}),
                "elastic_10_mgl": (bird, {"actuation": Actuation.elastic(10.0 * mgl)}),
