@@ -579,7 +579,9 @@ def test_axes_title_draws_what_matplotlibs_automatic_placement_draws(ground_runs
     from avianid.viz import plots_ground
 
     bird, runs = ground_runs
-    plots.save_figure(plots.plot_ground_jump(runs, bird), tmp_path / "fixed.png")
+    fig = plots.plot_ground_jump(runs, bird)
+    assert all(ax._autotitlepos is False for ax in fig.axes)  # every title fixed
+    plots.save_figure(fig, tmp_path / "fixed.png")
     monkeypatch.setattr(plots_ground, "axes_title", lambda ax, text, **kw: ax.set_title(text, **kw))
     fig = plots.plot_ground_jump(runs, bird)
     assert all(ax._autotitlepos is not False for ax in fig.axes)  # automatic placement
@@ -589,24 +591,45 @@ def test_axes_title_draws_what_matplotlibs_automatic_placement_draws(ground_runs
         assert np.array_equal(np.asarray(a), np.asarray(b))
 
 
-def test_axes_title_leaves_no_offset_text_under_the_title():
-    """Where matplotlib would print an offset above the y axis (values 1e6 + mm), the
-    titled axes prints plain tick labels instead, so the fixed title has nothing to clear."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+@pytest.mark.parametrize("low, high, offset", [
+    (0.0, 1.0, False),           # plain ticks: the title is fixed
+    (1e6, 1e6 + 1e-3, True),     # an offset above the axis ("+1e6")
+    (0.0, 3e-10, True),          # a multiplier above the axis ("1e-10")
+])
+def test_axes_title_is_where_matplotlib_puts_it_with_or_without_offset_text(tmp_path, low, high,
+                                                                           offset):
+    """Where the y axis prints an offset or multiplier text the title is left to matplotlib's
+    placement (which lifts it over that text), elsewhere it is fixed; the pixels are those of
+    matplotlib's placement either way, and the tick labels are matplotlib's."""
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    from avianid.viz._mpl import axes_title
+
+    def draw(fixed: bool, name: str):
+        fig = Figure(figsize=(4.0, 3.0), layout="constrained")
+        ax = fig.add_subplot()
+        ax.plot([0.0, 1.0], [low, high])
+        if fixed:
+            axes_title(ax, "a title", loc="left")
+        else:
+            ax.set_title("a title", loc="left")
+        plots.save_figure(fig, tmp_path / name)
+        return ax
+
+    ax = draw(True, "helper.png")
+    assert (ax._autotitlepos is not False) == offset
+    assert bool(ax.yaxis.offsetText.get_text()) == offset  # as drawn
+    draw(False, "matplotlib.png")
+    with Image.open(tmp_path / "helper.png") as a, Image.open(tmp_path / "matplotlib.png") as b:
+        assert a.size == b.size and np.array_equal(np.asarray(a), np.asarray(b))
+
+
+def test_axes_title_passes_a_given_height_on():
     from matplotlib.figure import Figure
 
     from avianid.viz._mpl import axes_title
 
-    def offset_text(titled: bool) -> str:
-        fig = Figure(figsize=(4.0, 3.0), layout="constrained")
-        ax = fig.add_subplot()
-        ax.plot([0.0, 1.0], [1e6, 1e6 + 1e-3])
-        if titled:
-            axes_title(ax, "a title", loc="left")
-        else:
-            ax.set_title("a title", loc="left")
-        FigureCanvasAgg(fig).draw()
-        return ax.yaxis.offsetText.get_text()
-
-    assert offset_text(titled=False)  # the case is one that has an offset text
-    assert offset_text(titled=True) == ""
+    ax = Figure().add_subplot()
+    title = axes_title(ax, "t", y=1.1)
+    assert title.get_position()[1] == 1.1 and ax._autotitlepos is False

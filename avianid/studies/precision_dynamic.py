@@ -1,7 +1,7 @@
 """Work-precision of the implicit integrator on the dynamic runs
 (``avianid bench --precision-dynamic``).
 
-The three dynamic runs of the bench (:func:`avianid.studies.bench.bench_dynamic`: PD joints,
+The three dynamic runs of the bench (:func:`avianid.studies.bench.dynamic_cases`: PD joints,
 series-elastic joints, the articulated foot; guinea fowl, firm ground) over a grid of
 tolerances (rtol, atol) of Radau IIA, each compared with the same run at rtol 1e-9 /
 atol 1e-11 (a self-convergence reference: no explicit method is affordable on these

@@ -127,21 +127,29 @@ def _png_cropped(fig: Figure, dpi: int):
 
 
 def axes_title(ax, text: str, **kwargs):
-    """``ax.set_title(text, **kwargs)`` at the title's fixed place, the top of the axes
-    plus the pad, with plain y tick labels (no offset or multiplier text above the axis).
+    """``ax.set_title(text, **kwargs)`` at the title's fixed place, the top of the axes plus
+    the pad, where that is where matplotlib's automatic placement would put it; call it once
+    the axes has its data and limits.
 
     matplotlib places a title automatically unless it is given its height: at every draw
-    it measures the y tick labels of the axes and of its siblings to clear the y axis'
-    offset text, which was a fifth of the drawing of the eight-panel ground figure
-    (measured).  None of these figures has ticks, a label or an axis above its axes, and
-    with plain y tick labels there is no offset text, so the automatic place is this one:
-    the same pixels (tests/test_viz_plots.py; the reproduction's ten figures came out
-    byte-identical, measured)."""
-    from matplotlib.ticker import ScalarFormatter
-
-    if isinstance(ax.yaxis.get_major_formatter(), ScalarFormatter):
-        ax.ticklabel_format(axis="y", style="plain", useOffset=False)
+    it measures the y tick labels of the axes and of its siblings, to lift the title above
+    the y axis' offset text (the "1e-10" or "+2.5e3" printed above the axis), which was a
+    fifth of the drawing of the eight-panel ground figure (measured).  None of these
+    figures has ticks, a label or an axis above its axes, so where the y axis prints no
+    offset text the automatic place is the fixed one (the same pixels, tests/test_viz_plots.py).
+    Where it would print one (its formatter asked now, on the axes' current ticks), and
+    where the caller gives ``y``, the title is left to matplotlib."""
+    if "y" in kwargs or _has_y_offset_text(ax):
+        return ax.set_title(text, **kwargs)
     return ax.set_title(text, y=1.0, **kwargs)
+
+
+def _has_y_offset_text(ax) -> bool:
+    """Whether the y axis of ``ax`` would print an offset or multiplier text above it, on
+    its current ticks and limits."""
+    formatter = ax.yaxis.get_major_formatter()
+    formatter.set_locs(ax.yaxis.get_majorticklocs())  # set again from the drawn ticks at draw
+    return bool(formatter.get_offset())
 
 
 def _finish(fig: Figure, path: PathLike | None) -> Figure:
