@@ -266,7 +266,7 @@ class _Dynamic:
         tau = [0.0] * self.nv
         if self._driven_rows:
             qrr, vrr = qr.tolist(), vr.tolist()
-            ff = self._feedforward(qr, vr, ar).tolist() if self.feedforward else [0.0] * len(qrr)
+            ff = self._feedforward(qr, vr, ar).tolist() if self.feedforward else [0.0] * len(self._driven_rows)
             for n, (i, j, k, c) in enumerate(self._driven_rows):
                 tau[i] = drive_torque(qrr[j], vrr[j], qq[i], vv[i], k, c, ff[n])
         for i, k, c, rest in self._passive_rows:

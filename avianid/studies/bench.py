@@ -61,7 +61,7 @@ def bench_ground(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"], *,
     """RK4 at 1e-5 s and the adaptive integrator on the firm-ground trial against RK4 at
     2.5e-6 s.  dynamic: also the dynamic runs (:func:`dynamic_cases`), timed in the same
     rounds as the two kinematic runs (:func:`best_of_interleaved`) and reported under
-    "dynamic" as :func:`bench_dynamic` reports them."""
+    "dynamic" (:func:`_dynamic_report`: their take-off change from the adaptive run)."""
     bird = load_bird("guinea_fowl", "ground", wings=False)
     motion = load_trial(trial, wings=False, limits=bird.joint_limits()).motion
 
@@ -118,15 +118,6 @@ def _dynamic_report(timed: dict, kin) -> dict:
                    "take_off_angle_change_deg": s.take_off_angle_deg - kin.take_off_angle_deg,
                    "stutter": s.stutter}
             for name, (wall, s) in timed.items()}
-
-
-def bench_dynamic(repeats: int = 3, trial: str = DEFAULT_TRIALS["ground"]) -> dict:
-    """The dynamic runs alone (:func:`dynamic_cases`), timed in turn, with their take-off
-    change from the kinematic run (adaptive integrator)."""
-    bird = load_bird("guinea_fowl", "ground", wings=False)
-    motion = load_trial(trial, wings=False, limits=bird.joint_limits()).motion
-    kin = run_ground(bird, motion, "firm", SimulationSettings(integrator="adaptive")).simulation.summary
-    return _dynamic_report(best_of_interleaved(dynamic_cases(trial), repeats), kin)
 
 
 def bench_inverse(repeats: int = 5, trial: str = DEFAULT_TRIALS["perch"]) -> dict:
