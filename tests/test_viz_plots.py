@@ -570,12 +570,19 @@ def test_figures_for_job_writes_each_jobs_files(perch_pair, ground_runs, tmp_pat
         plots.figures_for_job("ground", tmp_path, result=runs["soft"])
 
 
+def assert_same_pixels(path_a, path_b) -> None:
+    """Two PNG files hold the same picture, pixel for pixel."""
+    from PIL import Image
+
+    with Image.open(path_a) as a, Image.open(path_b) as b:
+        assert a.size == b.size
+        assert np.array_equal(np.asarray(a), np.asarray(b))
+
+
 def test_axes_title_draws_what_matplotlibs_automatic_placement_draws(ground_runs, tmp_path,
                                                                      monkeypatch):
     """The fixed titles (no measuring of tick labels at each draw) against matplotlib's
     automatic placement on the eight-panel ground figure: the same pixels."""
-    from PIL import Image
-
     from avianid.viz import plots_ground
 
     bird, runs = ground_runs
@@ -586,9 +593,7 @@ def test_axes_title_draws_what_matplotlibs_automatic_placement_draws(ground_runs
     fig = plots.plot_ground_jump(runs, bird)
     assert all(ax._autotitlepos is not False for ax in fig.axes)  # automatic placement
     plots.save_figure(fig, tmp_path / "automatic.png")
-    with Image.open(tmp_path / "fixed.png") as a, Image.open(tmp_path / "automatic.png") as b:
-        assert a.size == b.size
-        assert np.array_equal(np.asarray(a), np.asarray(b))
+    assert_same_pixels(tmp_path / "fixed.png", tmp_path / "automatic.png")
 
 
 @pytest.mark.parametrize("low, high, offset", [
@@ -602,7 +607,6 @@ def test_axes_title_is_where_matplotlib_puts_it_with_or_without_offset_text(tmp_
     placement (which lifts it over that text), elsewhere it is fixed; the pixels are those of
     matplotlib's placement either way, and the tick labels are matplotlib's."""
     from matplotlib.figure import Figure
-    from PIL import Image
 
     from avianid.viz._mpl import axes_title
 
@@ -621,8 +625,7 @@ def test_axes_title_is_where_matplotlib_puts_it_with_or_without_offset_text(tmp_
     assert (ax._autotitlepos is not False) == offset
     assert bool(ax.yaxis.offsetText.get_text()) == offset  # as drawn
     draw(False, "matplotlib.png")
-    with Image.open(tmp_path / "helper.png") as a, Image.open(tmp_path / "matplotlib.png") as b:
-        assert a.size == b.size and np.array_equal(np.asarray(a), np.asarray(b))
+    assert_same_pixels(tmp_path / "helper.png", tmp_path / "matplotlib.png")
 
 
 def test_axes_title_passes_a_given_height_on():
