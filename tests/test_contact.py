@@ -13,7 +13,7 @@ from avianid.dynamics import (
     SpringDamperContact,
     contact_stiffness,
 )
-from avianid.dynamics.contact import critical_damping
+from avianid.dynamics.contact import critical_damping, forces_on_floats
 from avianid.errors import InputError, UnknownNameError
 
 
@@ -105,6 +105,42 @@ def test_forces_work_elementwise_on_arrays_like_on_floats():
 def test_unresolved_damping_is_an_error_not_zero():
     with pytest.raises(InputError, match="resolved"):
         SpringDamperContact().forces(0.01, 0.0, 0.0)
+    with pytest.raises(InputError, match="resolved"):
+        SpringDamperContact().float_forces(0.01, 0.0, 0.0)
+
+
+def _bits(x: float) -> str:
+    return "nan" if math.isnan(x) else float(x).hex() + ("-" if math.copysign(1.0, x) < 0 else "+")
+
+
+@pytest.mark.parametrize("friction", ["paper", "loaded", "coulomb"])
+def test_the_float_kernel_equals_the_masked_kernel_bit_for_bit(friction):
+    """float_forces (branches, for the integrators) gives exactly forces' values (masks):
+    signed zeros, infinities and NaN included, on and off every switch."""
+    law = SpringDamperContact(4e4, friction=friction, friction_coefficient=0.7).resolved(1.3, 2)
+    special = [0.0, -0.0, 1e-3, -1e-3, 5e-7, -5e-7, 0.3, -0.3, 1e-300, -1e-300, math.inf, -math.inf,
+               math.nan]
+    rng = np.random.default_rng(5)
+    random = (rng.uniform(-1, 1, (3000, 3)) * 10.0 ** rng.integers(-6, 1, (3000, 3))).tolist()
+    cases = [(a, b, c) for a in special for b in special for c in special] + random
+    seen = set()
+    for args in cases:
+        want = law.forces(*args)
+        got = law.float_forces(*args)
+        assert [_bits(x) for x in got] == [_bits(float(x)) for x in want], args
+        seen.add((got[1] > 0.0, got[0] != 0.0))
+    assert len(seen) >= 3  # loaded and not, with and without friction
+
+
+def test_a_law_without_a_float_kernel_is_called_as_it_is():
+    class Custom:
+        def forces(self, penetration, penetration_rate, tangential_velocity):
+            return 0.0, max(0.0, 1e4 * penetration)
+
+    law = Custom()
+    assert forces_on_floats(law) == law.forces
+    resolved = SpringDamperContact().resolved(1.0, 2)
+    assert forces_on_floats(resolved)(1e-3, 0.0, 0.1) == resolved.forces(1e-3, 0.0, 0.1)
 
 
 def test_static_penetration_and_energy_are_consistent_with_the_force():

@@ -1,7 +1,9 @@
-"""The adaptive integrator's fast path agrees with the generic code it replaces.
+"""The centroidal integrators' fast path agrees with the generic code it replaces.
 
-* The written-out dynamics for two contacts fixed on the root equal the generic dynamics
-  exactly (same arithmetic), in and out of contact, for every friction law.
+* The written-out dynamics for two contacts fixed on the root, with the contact law's
+  float kernel, equal the generic dynamics with its masked kernel exactly (same
+  arithmetic), in and out of contact, for every friction law; RK4 on them gives the
+  run the generic dynamics give.
 * The per-column Horner row of the Hermite table equals the table's vectorised lookup.
 * The output samples evaluated after the loop, all steps at once, equal the per-sample
   dense output of each step.
@@ -20,6 +22,7 @@ from avianid.jobs.ground import run_ground
 from avianid.kinematics.trials import DEFAULT_TRIALS, load_trial
 from avianid.model.bird import load_bird
 from avianid.simulate import SimulationSettings
+from avianid.simulate import centroidal_run
 from avianid.simulate.centroidal import _Engine, _make_dynamics, _make_dynamics_two_fixed
 from avianid.simulate.dormand_prince import _dense_coefficients, _dense_state, _fill_dense_outputs
 from avianid.simulate.tables import _Table, fixed_contact_row
@@ -39,7 +42,7 @@ def test_two_fixed_contact_dynamics_equal_the_generic_ones(friction):
     law = SpringDamperContact(4e4, friction=friction).resolved(mass, 2)
     geo = ((-0.031, 0.002, 0.0, 0.0), (0.058, -0.001, 0.0, 0.0))
     generic = _make_dynamics(mass, law.forces)
-    fast = _make_dynamics_two_fixed(mass, law.forces, geo)
+    fast = _make_dynamics_two_fixed(mass, law.float_forces, geo)
     rng = np.random.default_rng(3)
     modes = set()
     for _ in range(400):
@@ -54,6 +57,23 @@ def test_two_fixed_contact_dynamics_equal_the_generic_ones(friction):
     assert len(modes) == 4  # every loaded set was exercised
     with pytest.raises(ValueError):
         _make_dynamics_two_fixed(mass, law.forces, ((0.0, 0.0, 0.1, 0.0), (0.05, 0.0, 0.0, 0.0)))
+
+
+def test_rk4_on_the_written_out_dynamics_gives_the_generic_run(trial, monkeypatch):
+    bird, motion = trial
+    st = SimulationSettings(integrator="rk4", dt_s=1e-5, t_end_s=motion.t_start + 0.06)
+
+    def run():
+        return run_ground(bird, motion, "firm", st).simulation
+
+    fast = run()
+    monkeypatch.setattr(centroidal_run, "_make_dynamics_two_fixed", lambda *args: None)
+    generic = run()
+    assert fast.summary.dynamics_evaluations == generic.summary.dynamics_evaluations
+    for name in ("q", "v", "grf", "contact_force", "cop_x"):
+        np.testing.assert_array_equal(getattr(fast, name), getattr(generic, name), err_msg=name)
+    assert [(e.kind, e.time_s) for e in fast.events] == [(e.kind, e.time_s) for e in generic.events]
+    assert len(fast.events) >= 2  # the window has contact changes
 
 
 def test_horner_row_equals_the_table_lookup(trial):

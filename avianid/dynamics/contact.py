@@ -104,6 +104,12 @@ def _unresolved_forces(penetration, penetration_rate, tangential_velocity):
                      field="damping_n_s_per_m")
 
 
+def forces_on_floats(law: ContactLaw):
+    """The law's force kernel for Python floats: its ``float_forces`` where it has one (the
+    same values as ``forces``, faster on floats), else ``forces``."""
+    return getattr(law, "float_forces", None) or law.forces
+
+
 def _is_real(x) -> bool:
     return isinstance(x, numbers.Real) and not isinstance(x, bool)
 
@@ -206,6 +212,41 @@ class SpringDamperContact:
         if self.damping_n_s_per_m is None:
             return _unresolved_forces
         return getattr(self, f"_forces_{self.friction}")
+
+    @property
+    def float_forces(self):
+        """:attr:`forces` for Python floats only: the same values bit for bit (signed zeros
+        and NaN included), with branches instead of masks and the constants bound once
+        (the integrators call it at every dynamics evaluation; :attr:`forces` stays the
+        kernel that also takes arrays)."""
+        if self.damping_n_s_per_m is None:
+            return _unresolved_forces
+        k, c = self.stiffness_n_per_m, self.damping_n_s_per_m
+        ct, mu = self.tangential_damping_n_s_per_m, self.friction_coefficient
+        # x * True == x and x * False == x * 0.0 exactly: each branch below multiplies as
+        # the masked kernel does
+
+        def paper(penetration, penetration_rate, tangential_velocity):
+            f_n = k * penetration + c * penetration_rate
+            if penetration > 0.0:
+                return -ct * tangential_velocity, (f_n if f_n > 0.0 else f_n * 0.0)
+            return -ct * tangential_velocity * 0.0, f_n * 0.0
+
+        def loaded(penetration, penetration_rate, tangential_velocity):
+            f_n = k * penetration + c * penetration_rate
+            if f_n > 0.0 and penetration > 0.0:
+                return -ct * tangential_velocity, f_n
+            return -ct * tangential_velocity * 0.0, f_n * 0.0
+
+        def coulomb(penetration, penetration_rate, tangential_velocity):
+            f_n = k * penetration + c * penetration_rate
+            if not (f_n > 0.0 and penetration > 0.0):
+                f_n = f_n * 0.0
+            cap = mu * f_n
+            f = -ct * tangential_velocity
+            return f + (cap - f) * (f > cap) + (-cap - f) * (f < -cap), f_n
+
+        return {"paper": paper, "loaded": loaded, "coulomb": coulomb}[self.friction]
 
     def _forces_paper(self, penetration, penetration_rate, tangential_velocity):
         inside = penetration > 0.0

@@ -98,9 +98,10 @@ def _make_dynamics(mass: float, forces):
 
 def _make_dynamics_two_fixed(mass: float, forces, geo):
     """:func:`_make_dynamics` for two contact points fixed on the root (``geo``: their
-    rows (lx, ly, 0, 0)), the contact loop written out (the adaptive integrator's fast
-    path; the same arithmetic without the zero joint-velocity terms).  The ``geo``
-    argument of the returned function is ignored."""
+    rows (lx, ly, 0, 0)), the contact loop written out (the RK4 and Dormand-Prince loops'
+    fast path; the same arithmetic without the zero joint-velocity terms, so the same
+    values up to the sign of a zero).  The ``geo`` argument of the returned function is
+    ignored."""
     inv_m = 1.0 / mass
     (ax_, ay_, ua, va), (bx_, by_, ub, vb) = geo
     if ua or va or ub or vb:

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from ..conventions import ROOT_COORDINATES, G
-from ..dynamics.contact import ContactLaw
+from ..dynamics.contact import ContactLaw, forces_on_floats
 from .centroidal import _Engine, _make_dynamics, _make_dynamics_two_fixed, _Prescribed
 from .monitor import start_run
 from .result import assemble_result, ground_wrench
@@ -30,10 +30,12 @@ class _CentroidalRun:
     def __init__(self, engine: _Engine, law: ContactLaw, settings, toe_length: float):
         start_run(self, engine, law, settings, toe_length)
         self.nc = len(engine.contact_ids)
-        self.dynamics = _make_dynamics(engine.mass, law.forces)
-        # the adaptive integrator's: two contacts fixed on the root, the loop written out
+        # the integrators' (floats, the law's float kernel) and the output pass's (arrays)
+        self.dynamics = _make_dynamics(engine.mass, forces_on_floats(law))
+        self.dynamics_arrays = _make_dynamics(engine.mass, law.forces)
+        # two contacts fixed on the root (the bundled birds' toes): the loop written out
         geo = engine.geo_const
-        self.dynamics_fixed = (_make_dynamics_two_fixed(engine.mass, law.forces, geo)
+        self.dynamics_fixed = (_make_dynamics_two_fixed(engine.mass, forces_on_floats(law), geo)
                                if geo is not None and len(geo) == 2 else None)
         self.table = None  # the Hermite table, when an adaptive integrator built one
         self.fast_paths = {"rk4": rk4_unrolled}
@@ -123,7 +125,7 @@ class _CentroidalRun:
         geo = [tuple(pre.geo[:, i, j] for j in range(4)) for i in range(self.nc)]
         aux = []
         x, y, th, vx, vy, w = (S[:, j] for j in range(6))
-        acc = self.dynamics(x, y, th, vx, vy, w, p, geo, aux, cos=np.cos, sin=np.sin)
+        acc = self.dynamics_arrays(x, y, th, vx, vy, w, p, geo, aux, cos=np.cos, sin=np.sin)
         n = len(t_out)
         bcast = np.broadcast_to
         pos = np.stack([np.stack([bcast(a[0], (n,)), bcast(a[1], (n,))], -1) for a in aux], 1)
@@ -170,7 +172,7 @@ def rk4_unrolled(run: _CentroidalRun, t0: float, t1: float, s0: tuple) -> None:
     geo_const = run.engine.geo_const
     GEO = None if geo_const is not None else pre.geo.tolist()
     dec = max(1, int(round(st.output_step_s / h)))
-    f = run.dynamics
+    f = run.dynamics_fixed or run.dynamics  # two contacts fixed on the root: written out
     hh = 0.5 * h
     h6 = h / 6.0
     x, y, th, vx, vy, w = s0

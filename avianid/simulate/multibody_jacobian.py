@@ -35,6 +35,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from ..dynamics.contact import forces_on_floats
+
 
 def chain_root_model(model: pin.Model) -> pin.Model:
     """A copy of ``model`` (planar composite root PX-PY-RZ at joint 1) whose root is three
@@ -68,7 +70,7 @@ class MultibodyJacobian:
         m = dyn.model
         self.dyn = dyn
         self.derivatives = law.force_derivatives
-        self.forces = law.forces
+        self.forces = forces_on_floats(law)
         self.chain = chain_root_model(m)
         self.data = self.chain.createData()
         nv = dyn.nv

@@ -11,7 +11,7 @@ import pinocchio as pin
 
 from ..conventions import ROOT_COORDINATES, G
 from ..dynamics.actuation import tracking_error_summary
-from ..dynamics.contact import ContactLaw
+from ..dynamics.contact import ContactLaw, forces_on_floats
 from .events_root import switch_parameters
 from .monitor import start_run
 from .multibody import _Dynamic
@@ -28,7 +28,8 @@ class _MultibodyRun:
         start_run(self, dyn, law, settings, toe_length)
         self.nc = len(dyn.contacts)
         self.fast_paths = {}
-        self.forces = law.forces
+        self.forces = forces_on_floats(law)  # per state, on floats
+        self.forces_arrays = law.forces  # the output samples at once
         nv = dyn.nv
         self.nv = nv
         self.ke_data = dyn.model.createData()
@@ -200,7 +201,7 @@ class _MultibodyRun:
         Q[:, dyn._P_v] = QR[:, dyn._P_r]
         V[:, dyn._P_v] = VR[:, dyn._P_r]
         base = dyn.torques(Q, V, QR, VR, AR)
-        tau, contact, aux = dyn.loads.planar_torques_arrays(Q, V, self.forces, base)
+        tau, contact, aux = dyn.loads.planar_torques_arrays(Q, V, self.forces_arrays, base)
         A = np.zeros((n, nv))
         A[:, dyn._P_v] = AR[:, dyn._P_r]
         R = np.empty((n, nv))
