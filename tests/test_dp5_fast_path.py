@@ -21,8 +21,7 @@ from avianid.dynamics.contact import SpringDamperContact
 from avianid.jobs.ground import run_ground
 from avianid.kinematics.trials import DEFAULT_TRIALS, load_trial
 from avianid.model.bird import load_bird
-from avianid.simulate import SimulationSettings
-from avianid.simulate import centroidal_run
+from avianid.simulate import SimulationSettings, centroidal_run
 from avianid.simulate.centroidal import _Engine, _make_dynamics, _make_dynamics_two_fixed
 from avianid.simulate.dormand_prince import _dense_coefficients, _dense_state, _fill_dense_outputs
 from avianid.simulate.tables import _Table, fixed_contact_row
