@@ -95,7 +95,7 @@ CASES = [
      "allow_implausible"),
     ("species-femur-1e-9", {"s.toml": species("femur = { value = 0.100, unit = \"m\"",
                                               "femur = { value = 1e-9, unit = \"m\"")},
-     ["info", "--species", "s.toml"], "femur_m"),
+     ["info", "--species", "s.toml"], "leg.femur"),
     ("species-section-not-a-table", {"s.toml": "mass = 3\n" + GUINEA_FOWL.split("[mass]")[1]
                                      .split("\n", 1)[1]}, ["info", "--species", "s.toml"],
      "s.toml"),
@@ -104,6 +104,46 @@ CASES = [
     ("species-name-absolute", {"s.toml": species('name = "guinea_fowl"', 'name = "/tmp/x"')},
      ["build-urdf", "s.toml", "--out", "urdf"], "species.name"),
     ("species-unknown", {}, ["info", "--species", "dodo"], "dodo"),
+    ("species-path-without-toml", {}, ["info", "--species", "birds/big_dove"], "does not end in .toml"),
+    ("species-dir-is-a-file", {"f": "x"}, ["info", "--species-dir", "f", "--species", "x"],
+     "--species-dir"),
+    # a misspelt key or table would otherwise be ignored and its number not used
+    ("species-misspelt-key", {"s.toml": species("[leg]\n", "[leg]\ntarsus = { value = 0.1, unit = "
+                                                 "\"m\", source = \"x\" }\n")},
+     ["info", "--species", "s.toml"], "did you mean 'tibiotarsus'"),
+    ("species-misspelt-table", {"s.toml": species("[wing]", "[wings]")},
+     ["info", "--species", "s.toml"], "did you mean 'wing'"),
+    ("species-entry-extra-key", {"s.toml": species("total = { value = 1.42,",
+                                                   "total = { value = 1.42, uncertainty = 0.1,")},
+     ["info", "--species", "s.toml"], "'uncertainty'"),
+    ("species-misspelt-allow", {"s.toml": "allow_implausable = true\n" + GUINEA_FOWL},
+     ["info", "--species", "s.toml"], "did you mean 'allow_implausible'"),
+    ("species-misspelt-species-key", {"s.toml": species("scientific_name", "scientfic_name")},
+     ["info", "--species", "s.toml"], "species.scientfic_name"),
+    ("species-name-not-a-string", {"s.toml": species('scientific_name = "Numida meleagris"',
+                                                     "scientific_name = 5")},
+     ["info", "--species", "s.toml"], "must be a string"),
+    ("species-wing-law-implausible", {"s.toml": species(
+        "length_coefficient = { value = 0.", "length_coefficient = { value = 30")},
+     ["info", "--species", "s.toml"], "wing.length_coefficient x mass.total"),
+    # allow_implausible lifts the ranges, not finiteness
+    ("species-spheroid-infinite", {"s.toml": "allow_implausible = true\n" + GUINEA_FOWL.replace(
+        GUINEA_FOWL[GUINEA_FOWL.index("slenderness = { value = "):].split(",", 1)[0],
+        "slenderness = { value = 1e300")},
+     ["info", "--species", "s.toml"], "not finite"),
+    ("species-cog-1e300", {"s.toml": "allow_implausible = true\n" + GUINEA_FOWL.replace(
+        GUINEA_FOWL[GUINEA_FOWL.index("cog_from_hip_x = { value = "):].split(",", 1)[0],
+        "cog_from_hip_x = { value = 1e300")},
+     ["info", "--species", "s.toml"], "mass matrix is not finite"),
+    ("build-urdf-overflow-writes-nothing", {"a.toml": GUINEA_FOWL.replace(
+        'name = "guinea_fowl"', 'name = "a"'), "s.toml": "allow_implausible = true\n" + GUINEA_FOWL
+        .replace(GUINEA_FOWL[GUINEA_FOWL.index("femur = { value = "):].split(",", 1)[0],
+                 "femur = { value = 1e200", 1)},
+     ["build-urdf", "a.toml", "s.toml", "--out", "urdf"], "overflows"),
+    ("build-urdf-two-of-one-name", {"a.toml": GUINEA_FOWL, "s.toml": GUINEA_FOWL},
+     ["build-urdf", "a.toml", "s.toml", "--out", "urdf"], "overwrite each other"),
+    ("build-urdf-in-package-user-file", {"s.toml": GUINEA_FOWL},
+     ["build-urdf", "s.toml", "--in-package"], "--in-package"),
     ("build-urdf-without-out", {}, ["build-urdf"], "--out"),
     ("build-urdf-out-is-a-file", {"f": "x"}, ["build-urdf", "--out", "f"], "--out"),
     # ---- sweep spec -----------------------------------------------------------------------

@@ -61,7 +61,7 @@ def test_missing_field(tmp_path):
 def test_mass_fractions_over_one(tmp_path):
     p = _write_variant(tmp_path, lambda t: t.replace('[leg_masses]\nfemur = { value = 0.040',
                                                       '[leg_masses]\nfemur = { value = 0.95'))
-    with pytest.raises(MorphologyError, match="leg_mass_fractions"):
+    with pytest.raises(MorphologyError, match=r"\[leg_masses\] femur"):
         morphology_from_toml(p)
 
 

@@ -182,6 +182,47 @@ def test_the_environment_variable_adds_species_dirs(bird_files, tmp_path, monkey
     assert info["mass_kg"] == PIGEON_MASS_KG and info["common_name"] == "rock pigeon"
 
 
+def test_an_unreadable_toml_in_a_species_dir_breaks_only_its_own_name(tmp_path):
+    """A .toml that is not a species file (a readme, a broken draft) beside the species does
+    not stop the others from being found; a lookup of its own name gets its error, and a
+    lookup that finds nothing names it."""
+    from avianid.model.species_search import find_species
+
+    d = tmp_path / "birds"
+    d.mkdir()
+    (d / "notes.toml").write_text("x\n", encoding="utf-8")
+    (d / "pigeon.toml").write_text(pigeon_toml("pigeon"), encoding="utf-8")
+    assert find_species("guinea_fowl", (d,)) == SPECIES_DIR / "guinea_fowl.toml"
+    assert find_species("rock pigeon", (d,)) == d / "pigeon.toml"
+    with pytest.raises(InputError, match="not valid TOML") as err:
+        find_species("notes", (d,))
+    assert err.value.source == str(d / "notes.toml")
+    with pytest.raises(InputError, match=r"not read as species: .*notes\.toml"):
+        find_species("dodo", (d,))
+    (d / "typed.toml").write_text(pigeon_toml("typed").replace('common_name = "rock pigeon"',
+                                                               "common_name = 3"), encoding="utf-8")
+    with pytest.raises(InputError, match="species.common_name"):
+        find_species("typed", (d,))
+
+
+def test_info_and_the_exports_take_allow_implausible(tmp_path):
+    """A bird outside the plausible ranges that perch and ground accept with
+    --allow-implausible can be inspected and exported with it too."""
+    text = (SPECIES_DIR / "diamond_dove.toml").read_text(encoding="utf-8")
+    big = tmp_path / "big.toml"
+    big.write_text(text.replace("femur = { value = 0.020", "femur = { value = 2.0"), encoding="utf-8")
+    r = run_cli("info", "--species", str(big))
+    assert r.returncode == 2 and "leg.femur" in r.stderr and "implausible" in r.stderr
+    info = _json("info", "--species", str(big), "--allow-implausible")
+    assert info["segment_lengths_m"]["femur"] == 2.0
+    r = run_cli("export-mjcf", "--species", str(big), "--allow-implausible", "--out",
+                str(tmp_path / "big.xml"))
+    assert r.returncode == 0, r.stderr
+    r = run_cli("export-opensim", "--species", str(big), "--allow-implausible", "--out",
+                str(tmp_path / "osim"))
+    assert r.returncode == 0, r.stderr
+
+
 def test_species_dir_is_repeatable_and_ambiguity_is_an_error(bird_files, tmp_path):
     sp, perch, _ = bird_files
     other = tmp_path / "other"

@@ -10,11 +10,12 @@ def _model_options(args, given: bool):
 
     if not given:
         return None
-    return ModelOptions(wings=not args.no_wings, massive_legs=args.massive_legs, foot=args.foot)
+    return ModelOptions(wings=not args.no_wings, massive_legs=args.massive_legs, foot=args.foot,
+                        allow_implausible=args.allow_implausible)
 
 
 def _model_given(args) -> bool:
-    return bool(args.no_wings or args.massive_legs or args.foot != "rigid")
+    return bool(args.no_wings or args.massive_legs or args.foot != "rigid" or args.allow_implausible)
 
 
 def _cmd_export_opensim(args) -> int:
@@ -62,6 +63,8 @@ def _model_args(s) -> None:
     s.add_argument("--foot", choices=FOOT_MODELS, default="rigid", help="foot model")
     s.add_argument("--species-dir", action="append", default=[], metavar="DIR",
                    help="a directory of species TOMLs to search too (repeatable)")
+    s.add_argument("--allow-implausible", action="store_true",
+                   help="accept a morphology outside the plausible bird ranges")
     s.add_argument("--json", action="store_true")
 
 

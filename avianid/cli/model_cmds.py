@@ -11,7 +11,8 @@ def _cmd_info(args) -> int:
     from ..jobs.model_info import model_info
     from ..jobs.summaries import format_model_info
 
-    info = model_info(args.species, species_dirs=tuple(args.species_dir or ()))
+    info = model_info(args.species, species_dirs=tuple(args.species_dir or ()),
+                      allow_implausible=args.allow_implausible)
     if args.json:
         print_json(info)
         return 0
@@ -28,7 +29,14 @@ def _cmd_build_urdf(args) -> int:
         raise InputError("say where to write: --out DIR, or --in-package for the package's "
                          "own urdf/ (not both)", field="--out")
     output(args, "--out", directory=True)
-    for p in write_urdfs(args.species or available_species(), args.out or URDF_DIR):
+    bundled = available_species()
+    if args.in_package:  # the committed models come from the bundled species files only
+        for name in args.species:
+            if name not in bundled:
+                raise InputError("--in-package regenerates the bundled species' committed "
+                                 f"models ({', '.join(bundled)}); write your own species "
+                                 "with --out DIR", source=str(name), field="species")
+    for p in write_urdfs(args.species or bundled, args.out or URDF_DIR):
         print(p)
     return 0
 
@@ -70,6 +78,8 @@ def _add_info(sub) -> None:
     s.add_argument("--species-dir", action="append", default=[], metavar="DIR",
                    help="a directory of species TOMLs to search too (repeatable; also "
                    "AVIANID_SPECIES_PATH)")
+    s.add_argument("--allow-implausible", action="store_true",
+                   help="accept a morphology outside the plausible bird ranges")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_info)
 

@@ -8,16 +8,19 @@ from ..model.bird import load_bird
 from ..model.morphology import Morphology, load_species
 
 
-def model_info(species: str | Path | Morphology, *, species_dirs=()) -> dict:
+def model_info(species: str | Path | Morphology, *, species_dirs=(), allow_implausible: bool = False) -> dict:
     """A species' model summary (JSON-ready).
 
     species: species name (any of its names, among the bundled species, ``species_dirs``
         and ``AVIANID_SPECIES_PATH``'s; see :mod:`avianid.model.species_search`), species
         TOML path, or a :class:`avianid.model.morphology.Morphology`.
+    allow_implausible: accept a TOML's values outside the plausible ranges (as its own
+        ``allow_implausible`` key does).
     Lengths are in m, masses in kg, inertias in kg m^2 (about the body CoG, body axes).
     """
     morph = (species if isinstance(species, Morphology) else
-             load_species(species, species_dirs=tuple(species_dirs or ())))
+             load_species(species, species_dirs=tuple(species_dirs or ()),
+                          allow_implausible=allow_implausible))
     perch = load_bird(morph, "perch")
     ground = load_bird(morph, "ground")
     perch_nw = load_bird(morph, "perch", wings=False)

@@ -20,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import conventions as cv
-from ..errors import InputError, UnknownNameError
+from ..errors import InputError, MorphologyError, UnknownNameError
 from .morphology import Morphology, load_species
 from .urdf import FRAME_MID_TOE, ModelVariant
 from .urdf_cache import cached_urdf_string
@@ -113,6 +113,22 @@ class BirdModel:
         return pin.buildGeomFromUrdfString(self.model, self.urdf_xml, pin.GeometryType.VISUAL)
 
 
+def _check_finite_inertia(model: pin.Model, morphology: Morphology | None) -> None:
+    """InputError (MorphologyError from a species) where the model's mass matrix at its
+    neutral posture is not finite: a link far from its joint (a lever of 1e300 m passes
+    the URDF but not its square)."""
+    data = model.createData()
+    M = pin.crba(model, data, pin.neutral(model))
+    if np.all(np.isfinite(M)):
+        return
+    message = ("the model's mass matrix is not finite: a link's mass, inertia or distance from "
+               "its joint is far outside a bird's")
+    if morphology is not None:
+        raise MorphologyError(message + " (check the segment lengths, the body's CoG and "
+                              "shoulder offsets, mass.total)", source=morphology.path or morphology.name)
+    raise InputError(message, field="urdf")
+
+
 def build_model(urdf_xml: str, kind: str = "ground", *, morphology: Morphology | None = None,
                 variant: ModelVariant | None = None) -> BirdModel:
     """Build the perch or ground model from URDF XML (any URDF whose root link is the foot)."""
@@ -132,6 +148,7 @@ def build_model(urdf_xml: str, kind: str = "ground", *, morphology: Morphology |
         if model.joints[jid].nq != 1:
             raise InputError(f"joint '{model.names[jid]}' has {model.joints[jid].nq} coordinates;"
                              " only 1-DOF joints are supported below the root", field="urdf")
+    _check_finite_inertia(model, morphology)
     joint_names = tuple(model.names[j] for j in range(first, model.njoints))
     frames = {}
     for name in (cv.FRAME_REAR_TOE, cv.FRAME_FRONT_TOE, cv.FRAME_PERCH, cv.FRAME_BODY_COG, "body",

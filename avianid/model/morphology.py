@@ -20,6 +20,7 @@ Derived quantities (all SI):
 from __future__ import annotations
 
 import math
+import os
 import re
 import sys
 from dataclasses import MISSING, dataclass, field, fields, replace
@@ -64,6 +65,31 @@ _SCHEMA: tuple[tuple[str, str, str, str], ...] = (
     ("leg_masses", "foot", "1", "frac"),
 )
 
+
+_ENTRY_KEYS = ("value", "unit", "source")
+"""The keys of one number's table in a species TOML."""
+_SPECIES_KEYS = ("name", "common_name", "scientific_name", "allow_implausible")
+"""The keys of a species TOML's ``[species]`` table."""
+
+#: The species-TOML keys each :class:`Morphology` field comes from (what a user edits),
+#: with the law for the derived ones.
+TOML_KEYS: dict[str, str] = {
+    "mass_kg": "mass.total",
+    "femur_m": "leg.femur",
+    "tibiotarsus_m": "leg.tibiotarsus",
+    "tarsometatarsus_m": "leg.tarsometatarsus",
+    "rear_toe_x_m": "foot.rear_toe_x",
+    "front_toe_x_m": "foot.front_toe_x",
+    "cog_from_hip_m": "body.cog_from_hip_x / body.cog_from_hip_y",
+    "slenderness": "body.slenderness",
+    "frontal_area_m2": "body.frontal_area_coefficient x mass.total ^ body.frontal_area_exponent",
+    "wing_mass_kg": "wing.mass_coefficient x mass.total ^ wing.mass_exponent",
+    "wing_length_m": "wing.length_coefficient x mass.total ^ wing.length_exponent",
+    "wing_segment_fractions": "wing.humerus_fraction / wing.forearm_fraction / wing.hand_fraction",
+    "shoulder_from_cog_m": "wing.shoulder_from_cog_x / _y / _z",
+    "leg_mass_fractions": "[leg_masses] femur / tibiotarsus / tarsometatarsus / foot",
+    "body_inertia": "mass.total, body.slenderness, body.frontal_area_coefficient / _exponent",
+}
 
 #: Plausible ranges for a bird, |value| in [lo, hi] (ostrich to hummingbird, with margin).
 PLAUSIBLE: dict[str, tuple[float, float, str]] = {
@@ -124,10 +150,11 @@ class Morphology:
 
     def __post_init__(self):
         src = self.path or self.name
+        where = self._field_name
 
         def need(cond: bool, fld: str, what: str, value):
             if not cond:
-                raise MorphologyError(what, source=src, field=fld, value=value)
+                raise MorphologyError(what, source=src, field=where(fld), value=value)
 
         for fld in ("mass_kg", "femur_m", "tibiotarsus_m", "tarsometatarsus_m", "front_toe_x_m",
                     "slenderness", "frontal_area_m2", "wing_mass_kg", "wing_length_m"):
@@ -156,17 +183,32 @@ class Morphology:
         need(total < 0.9, "leg_mass_fractions",
              f"legs ({sum(legs.values()):.3f}) plus wings ({2 * self.wing_mass_kg / self.mass_kg:.3f})"
              f" take {total:.3f} of the total mass; the body must keep at least 10 %", legs)
+        # derived below: finite whatever allow_implausible lifts (the URDF needs them)
+        a, b = self.body_semi_axes_m
+        inertia = 0.2 * self.mass_kg * (a * a + b * b)
+        need(all(math.isfinite(x) for x in (a, b, inertia, *self.cog_from_hip_m, *self.shoulder_from_cog_m))
+             and inertia > 0, "body_inertia",
+             f"the body spheroid (semi-axes {a:g}, {b:g} m, transverse inertia {inertia:g} kg m^2)"
+             " is not finite and positive", (a, b, inertia))
+
+    def _field_name(self, fld: str) -> str:
+        """The name an error gives the field: its species-TOML keys (:data:`TOML_KEYS`)
+        when the morphology came from a TOML, else the field's own name."""
+        if self.toml_values and fld in TOML_KEYS:
+            return TOML_KEYS[fld]
+        return fld
 
     def _check_plausible(self, src: str) -> None:
         for fld, (lo, hi, unit) in PLAUSIBLE.items():
             v = getattr(self, fld)
             for x in (v if isinstance(v, tuple) else (v,)):
                 if not lo <= abs(x) <= hi:
+                    what = fld.removesuffix("_m").removesuffix("_kg").removesuffix("_m2").replace("_", " ")
                     raise MorphologyError(
-                        f"{x:g} {unit} is implausible for a bird (|value| expected in "
+                        f"{what} {x:g} {unit} is implausible for a bird (|value| expected in "
                         f"[{lo:g}, {hi:g}] {unit}); if it is really meant, add "
                         "'allow_implausible = true' at the top of the species TOML (or give a job "
-                        "--allow-implausible)", source=src, field=fld, value=v)
+                        "--allow-implausible)", source=src, field=self._field_name(fld), value=v)
 
     # ---- derived quantities -------------------------------------------------------------
     @property
@@ -282,11 +324,15 @@ def load_species(name_or_path: str | Path, species_dir: Path = SPECIES_DIR, *,
     ones (:func:`avianid.model.species_search.find_species`).
     """
     p = Path(name_or_path)
-    if p.suffix != ".toml":
+    if p.suffix.lower() != ".toml":
+        if "/" in str(name_or_path) or os.sep in str(name_or_path):
+            raise MorphologyError("is a path, not a species name, and does not end in .toml: "
+                                  "give the species TOML's path (NAME.toml) or a species name",
+                                  source=str(name_or_path), field="--species")
         if species_dirs is not None:
             from .species_search import find_species
 
-            p = find_species(str(name_or_path), species_dirs, source="species")
+            p = find_species(str(name_or_path), species_dirs, source="--species", field=None)
         else:
             p = Path(species_dir) / f"{name_or_path}.toml"
             if "/" in str(name_or_path) or not path_exists(p):
@@ -303,6 +349,7 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
     except tomllib.TOMLDecodeError as err:
         raise MorphologyError(f"not valid TOML: {err}", source=src) from err
 
+    _refuse_unknown_keys(doc, src)
     values: dict[tuple[str, str], float] = {}
     sources: dict[str, str] = {}
     for section, key, unit, rule in _SCHEMA:
@@ -342,6 +389,10 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
     meta = doc.get("species", {})
     if not isinstance(meta, dict):
         raise MorphologyError("must be a table [species]", source=src, field="species")
+    for key in ("name", "common_name", "scientific_name"):
+        if key in meta and not isinstance(meta[key], str):
+            raise MorphologyError(f"must be a string (in quotes), got {meta[key]!r}", source=src,
+                                  field=f"species.{key}", value=meta[key])
     name = meta.get("name", path.stem)
     check_species_name(name, src)
     allow = doc.get("allow_implausible", meta.get("allow_implausible", False))
@@ -362,6 +413,41 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
         raise MorphologyError("a mass-scaling law overflows (mass^exponent is too large); "
                               "check mass.total and the wing/body exponents", source=src,
                               field="mass.total", value=m) from None
+
+
+def _refuse_unknown_keys(doc: dict, src: str) -> None:
+    """MorphologyError naming the first key of ``doc`` that the species format does not
+    have (a misspelt key would otherwise be ignored, its number silently not used), with
+    the nearest known key."""
+    import difflib
+
+    tables: dict[str, list[str]] = {}
+    for section, key, _, _ in _SCHEMA:
+        tables.setdefault(section, []).append(key)
+    tables["species"] = list(_SPECIES_KEYS)
+
+    def refuse(what: str, name: str, known, field_name: str, tail: str = ""):
+        close = difflib.get_close_matches(name, list(known), n=1)
+        hint = f"did you mean '{close[0]}'? " if close else ""
+        raise MorphologyError(f"unknown {what} '{name}': {hint}known: {', '.join(known)}{tail}",
+                              source=src, field=field_name, value=name)
+
+    top = [*tables, "allow_implausible"]
+    for name, table in doc.items():
+        if name not in top:
+            refuse("table or key", name, top, name)
+        if name == "allow_implausible":
+            continue
+        if not isinstance(table, dict):
+            continue  # the readers below say what it must be
+        for key, entry in table.items():
+            if key not in tables[name]:
+                refuse(f"key in [{name}]", key, tables[name], f"{name}.{key}")
+            if name != "species" and isinstance(entry, dict):
+                for part in entry:
+                    if part not in _ENTRY_KEYS:
+                        refuse("key in the number's table", part, _ENTRY_KEYS, f"{name}.{key}",
+                               " (put remarks in its source or in a # comment)")
 
 
 def _morphology(name, meta, m, v, sources, src, allow, values) -> Morphology:

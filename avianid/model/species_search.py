@@ -81,7 +81,7 @@ def species_dirs(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:
     each once.  A directory that does not exist is an error naming it."""
     out: list[Path] = []
     seen: set[Path] = set()
-    given = [(Path(d).expanduser(), "species_dirs") for d in extra]
+    given = [(Path(d).expanduser(), "--species-dir") for d in extra]
     env = [(d, SPECIES_PATH_ENV) for d in env_species_dirs()]
     for d, origin in [(Path(SPECIES_DIR), None), *given, *env]:
         if origin is not None and not d.is_dir():
@@ -102,14 +102,44 @@ def _entry(path: Path) -> SpeciesEntry:
     meta = doc.get("species", {})
     if not isinstance(meta, dict):
         raise MorphologyError("must be a table [species]", source=str(path), field="species")
-    return SpeciesEntry(path=path, name=str(meta.get("name", path.stem)),
-                        common_name=str(meta.get("common_name", "")),
-                        scientific_name=str(meta.get("scientific_name", "")))
+    names = {}
+    for key, default in (("name", path.stem), ("common_name", ""), ("scientific_name", "")):
+        names[key] = meta.get(key, default)
+        if not isinstance(names[key], str):
+            raise MorphologyError(f"must be a string (in quotes), got {names[key]!r}",
+                                  source=str(path), field=f"species.{key}", value=names[key])
+    return SpeciesEntry(path=path, **names)
+
+
+def _scan(dirs: Iterable[str | Path]) -> tuple[tuple[SpeciesEntry, ...], tuple[MorphologyError, ...]]:
+    """(the readable species TOMLs, the errors of the unreadable ones) in the searched
+    directories."""
+    entries, problems = [], []
+    for d in species_dirs(dirs):
+        for p in sorted(Path(d).glob("*.toml")):
+            try:
+                entries.append(_entry(p))
+            except InputError as err:  # MorphologyError, or the file could not be read
+                problems.append(err)
+    return tuple(entries), tuple(problems)
 
 
 def species_catalogue(dirs: Iterable[str | Path] = ()) -> tuple[SpeciesEntry, ...]:
-    """Every species TOML in the searched directories (:func:`species_dirs` of ``dirs``)."""
-    return tuple(_entry(p) for d in species_dirs(dirs) for p in sorted(Path(d).glob("*.toml")))
+    """Every readable species TOML in the searched directories (:func:`species_dirs` of
+    ``dirs``); a ``.toml`` there that cannot be read as one is left out (a lookup that
+    finds nothing names it, see :func:`find_species`)."""
+    return _scan(dirs)[0]
+
+
+def _unreadable(problems, name: str) -> str:
+    """The part of a no-match message about the directories' unreadable ``.toml`` files;
+    raises the file's own error when its file name is the name looked for."""
+    for err in problems:
+        if normalise_name(Path(err.source).stem) == normalise_name(name):
+            raise err
+    if not problems:
+        return ""
+    return "; not read as species: " + "; ".join(str(e) for e in problems)
 
 
 def _available(catalogue) -> str:
@@ -148,15 +178,16 @@ def find_species(name: str, dirs: Iterable[str | Path] = (), *, source: str | No
     Raises :class:`avianid.errors.InputError` (naming ``source`` and ``field``) when it
     names none (listing the available species and how to add one) or two different TOMLs.
     """
-    catalogue = species_catalogue(dirs)
+    catalogue, problems = _scan(dirs)
     hits = match_species(name, catalogue)
     if len(hits) > 1:
         raise InputError(f"species {name!r} is ambiguous: it names "
                          f"{'; '.join(e.describe() for e in hits)}; pass --species PATH.toml "
                          "(or rename one of them)", source=source, field=field, value=name)
     if not hits:
-        raise InputError(f"species {name!r} matches no species TOML; {_available(catalogue)}; "
-                         f"{HOW_TO_ADD}", source=source, field=field, value=name)
+        unread = _unreadable(problems, name)
+        raise InputError(f"species {name!r} matches no species TOML; {_available(catalogue)}"
+                         f"{unread}; {HOW_TO_ADD}", source=source, field=field, value=name)
     return hits[0].path
 
 

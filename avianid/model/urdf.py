@@ -31,6 +31,7 @@ Without wings the wing mass is lumped into the body, so the total is always the 
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -39,7 +40,7 @@ import numpy as np
 
 from .. import conventions as cv
 from .._paths import URDF_DIR
-from ..errors import InputError
+from ..errors import InputError, MorphologyError
 from .morphology import Morphology
 
 if TYPE_CHECKING:  # yourdfpy (trimesh under it) loads only when a URDF is generated
@@ -222,7 +223,27 @@ def _mass_split(morph: Morphology, variant: ModelVariant) -> dict[str, float]:
 
 
 def build_robot(morph: Morphology, variant: ModelVariant = ModelVariant()) -> yd.Robot:
-    """The yourdfpy Robot (object model) of one species variant."""
+    """The yourdfpy Robot (object model) of one species variant; MorphologyError where a
+    link's mass or inertia is not finite (a morphology far outside the plausible ranges)."""
+    try:
+        robot = _build_robot(morph, variant)
+    except OverflowError:
+        robot = None
+    bad = None if robot is not None else "a segment's inertia overflows"
+    for link in robot.links if robot is not None else ():
+        i = link.inertial
+        if i is not None and not (np.isfinite(i.mass) and np.all(np.isfinite(i.inertia))
+                                  and np.all(np.isfinite(i.origin))):
+            bad = f"link '{link.name}' has a non-finite mass, inertia or centre of mass"
+            break
+    if bad is not None:
+        raise MorphologyError(f"{bad}: the morphology is far outside a bird's (check the "
+                              "segment lengths, mass.total and the body and wing laws)",
+                              source=morph.path or morph.name)
+    return robot
+
+
+def _build_robot(morph: Morphology, variant: ModelVariant) -> yd.Robot:
     import yourdfpy as yd
 
     if variant.slenderness is not None:
@@ -403,6 +424,16 @@ def write_urdfs(species_names, urdf_dir: str | Path) -> list[Path]:
 
     urdf_dir = Path(urdf_dir)
     morphs = [load_species(name) for name in species_names]  # every input checked first
+    seen: dict[str, str] = {}
+    for name, morph in zip(species_names, morphs, strict=True):
+        if morph.name in seen:
+            raise InputError(f"names the same species '{morph.name}' as {seen[morph.name]}: their "
+                             "URDF files would overwrite each other; give each its own "
+                             "[species] name", source=str(name), field="species.name")
+        seen[morph.name] = str(name)
+    # every file built before any is written: a morphology that fails writes nothing
+    texts = [(urdf_path(morph.name, variant, urdf_dir), urdf_string(morph, variant))
+             for morph in morphs for variant in COMMITTED_VARIANTS]
     if urdf_dir.exists() and not urdf_dir.is_dir():
         raise InputError("is not a directory; give a directory for the URDF files",
                          source=str(urdf_dir), field="--out")
@@ -412,9 +443,9 @@ def write_urdfs(species_names, urdf_dir: str | Path) -> list[Path]:
         raise InputError(f"cannot be created ({err.strerror})", source=str(urdf_dir),
                          field="--out") from None
     out = []
-    for morph in morphs:
-        for variant in COMMITTED_VARIANTS:
-            p = urdf_path(morph.name, variant, urdf_dir)
-            p.write_text(urdf_string(morph, variant), encoding="utf-8")
-            out.append(p)
+    for p, text in texts:
+        tmp = p.with_name(f".{p.name}.tmp")
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, p)  # each file whole or not at all
+        out.append(p)
     return out
