@@ -45,12 +45,23 @@ def path_exists(path: str | Path) -> bool:
         return False
 
 
-def check_output(path: str | Path, option: str, *, directory: bool) -> Path:
+def check_output(path: str | Path, option: str, *, directory: bool, inputs=()) -> Path:
     """Refuse, before any work, an output path that cannot be written: under a regular
     file, a directory given for a file (or a file for a directory), or in a missing or
-    read-only folder (a file's folder must exist; a directory's parents are created)."""
+    read-only folder (a file's folder must exist; a directory's parents are created); or
+    one that would destroy an input (``inputs``: the paths the command reads): the same
+    file, or for a directory (replaced whole) one holding an input."""
     p = Path(path)
     source = str(path)
+    out = os.path.realpath(p)
+    for given in inputs:
+        if given is None or not path_exists(Path(given)):
+            continue
+        inp = os.path.realpath(given)
+        if inp == out or (directory and Path(inp).is_relative_to(out)):
+            what = "is the input" if inp == out else f"holds the input {given}"
+            raise InputError(f"{what}: writing there would destroy it; choose another path",
+                             source=source, field=option)
     if path_exists(p):
         if directory and not p.is_dir():
             raise InputError("exists and is not a directory; give a directory path",

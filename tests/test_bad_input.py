@@ -64,6 +64,13 @@ CASES = [
      ["kinematics", "k.csv", "--to-mot", "no/such/k.mot"], "--to-mot"),
     ("kinematics-to-mot-directory", {"k.csv": kinematics_csv(good_rows()), "d/": None},
      ["kinematics", "k.csv", "--to-mot", "d"], "--to-mot"),
+    # an output that would destroy an input: the same file, or a replaced directory holding it
+    ("kinematics-to-mot-is-the-input", {"k.csv": kinematics_csv(good_rows())},
+     ["kinematics", "k.csv", "--to-mot", "k.csv"], "is the input"),
+    ("ground-out-holds-the-input", {"d/": None, "d/k.csv": kinematics_csv(good_rows())},
+     ["ground", "d/k.csv", "--out", "d", "--force"], "holds the input"),
+    ("landmarks-out-is-the-input", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n"},
+     ["landmarks", "l.csv", "--out", "l.csv"], "is the input"),
     ("kinematics-cutoff-negative", {"k.csv": kinematics_csv(good_rows())},
      ["kinematics", "k.csv", "--cutoff-hz", "-5"], "--cutoff-hz"),
     ("kinematics-dense-100kHz", {"k.csv": kinematics_csv(

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
+from pathlib import Path
 
 # argparse takes "-1e-5" or "-inf" for an option unless it looks like a negative number
 _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*([eE][-+]?\d+)?|\.\d+([eE][-+]?\d+)?|inf|infinity|nan)$",
@@ -53,13 +54,22 @@ POSITIVE = number(0.0, lo_open=True)
 NON_NEGATIVE = number(0.0)
 
 
-def output(args, option: str, *, directory: bool) -> None:
-    """Refuse an unusable output path before any work (see avianid._files.check_output)."""
+def output(args, option: str, *, directory: bool, replaced_whole: bool = True) -> None:
+    """Refuse an unusable output path before any work (see avianid._files.check_output);
+    ``replaced_whole`` False: a directory the command only adds files to (it may hold the
+    inputs)."""
     from .._files import check_output
 
-    value = getattr(args, option.lstrip("-").replace("-", "_"), None)
+    name = option.lstrip("-").replace("-", "_")
+    value = getattr(args, name, None)
     if value:
-        check_output(value, option, directory=directory)
+        # every other path argument is an input the output must not destroy
+        inputs = [v for k, v in vars(args).items() if k != name and isinstance(v, (str, Path))]
+        inputs += [x for k, v in vars(args).items() if k != name and isinstance(v, list)
+                   for x in v if isinstance(x, (str, Path))]
+        if directory and not replaced_whole:
+            inputs = []
+        check_output(value, option, directory=directory, inputs=inputs)
 
 
 def print_json(obj) -> None:

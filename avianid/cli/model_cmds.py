@@ -28,7 +28,7 @@ def _cmd_build_urdf(args) -> int:
     if bool(args.out) == bool(args.in_package):
         raise InputError("say where to write: --out DIR, or --in-package for the package's "
                          "own urdf/ (not both)", field="--out")
-    output(args, "--out", directory=True)
+    output(args, "--out", directory=True, replaced_whole=False)
     bundled = available_species()
     if args.in_package:  # the committed models come from the bundled species files only
         for name in args.species:
