@@ -240,6 +240,37 @@ def test_support_wrench_is_the_change_of_the_root_reaction(dove, pose):
     assert np.max(np.abs(delta)) > 1e-3
 
 
+def test_the_perch_job_with_aerodynamics_changes_the_joint_torques_by_the_air_loads(dove, pose=(0.0, 0.0, 0.0)):
+    """With --aero every reaction moves by RNEA's change under the aerodynamic forces: the
+    support (root rows) and the joint torques (the wings' above all); the massless foot
+    then still passes the grip torque to the TMT joint unchanged."""
+    from avianid.jobs.perch import PerchOptions, perch_job
+
+    job = perch_job(PerchOptions(aero=True))
+    plain = perch_job(PerchOptions())
+    r, r0 = job.result.reactions, plain.result.reactions
+    traj = job.result.trajectory
+    bird = job.result.bird
+    cols = bird.columns_of(traj.joint_names, "trajectory")
+    p = WingAeroParams()
+    worst = 0.0
+    for i in range(0, len(traj.t), 25):
+        q = np.concatenate([pose, np.asarray(traj.q)[i, cols]])
+        v = np.concatenate([np.zeros(3), np.asarray(traj.v)[i, cols]])
+        a = np.concatenate([np.zeros(3), np.asarray(traj.a)[i, cols]])
+        fext = aero_external_forces(bird, q, v, p)
+        change = (pin.rnea(bird.model, bird.data, q, v, a, fext)
+                  - pin.rnea(bird.model, bird.data, q, v, a))
+        scale = np.max(np.abs(r0.joint_torques[i])) + 1e-300
+        np.testing.assert_allclose(r.joint_torques[i] - r0.joint_torques[i], change[3:], rtol=0,
+                                   atol=1e-9 * scale)
+        worst = max(worst, float(np.max(np.abs(change[3:]))))
+    assert worst > 1e-4  # the air loads matter to the joints
+    tmt = bird.joint_names.index("tmt")
+    np.testing.assert_allclose(r.joint_torques[:, tmt], r.moment_contact, rtol=0,
+                               atol=1e-9 * np.max(np.abs(r.moment_contact)))
+
+
 # ---------------------------------------------------------------------------------------
 # (4) symmetric wings: lateral forces cancel
 # ---------------------------------------------------------------------------------------

@@ -276,3 +276,21 @@ def test_input_errors_name_the_field():
     with pytest.raises(InputError) as err:
         net_ground_reaction(0.0, [0.0, 0.0])
     assert err.value.field == "mass_kg"
+
+
+def test_ground_acceleration_angle_is_the_ground_force_direction_wherever_it_acts():
+    """The ground run's angle column: atan2(F_y, F_x) of the ground's force wherever it
+    exceeds the threshold, also where no toe is loaded (a penetrating toe's friction after
+    the rear toe unloads); the windows' other fields only where a toe is loaded."""
+    from avianid.jobs.ground import GroundOptions, ground_job, simulation_windows
+
+    sim = ground_job(GroundOptions()).result.simulation
+    w = simulation_windows(sim)
+    f = sim.grf
+    acting = np.hypot(f[:, 0], f[:, 1]) > sim.total_mass_kg * G * 1e-3
+    unloaded = ~(sim.contact_force[:, :, 1] > 0).any(axis=1)
+    assert np.sum(acting & unloaded) >= 5  # such samples exist in the bundled run
+    np.testing.assert_allclose(w.acceleration_angle_rad[acting], np.arctan2(f[acting, 1], f[acting, 0]),
+                               rtol=0, atol=1e-9)
+    assert np.all(np.isnan(w.acceleration_angle_rad[~acting]))
+    assert np.all(np.isnan(w.margin_rad[unloaded]))

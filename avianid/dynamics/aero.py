@@ -78,6 +78,7 @@ __all__ = [
     "WingStrips",
     "aerofoil_coefficients",
     "aero_external_forces",
+    "aero_joint_torques",
     "aero_support_wrench",
     "aero_wrench_world",
     "strip_forces",
@@ -440,6 +441,37 @@ def aero_wrench_world(bird: BirdModel, q: np.ndarray, v: np.ndarray, params: Win
     forces = _forces(layout, state, params)
     r = state[1] - np.asarray(point_world, dtype=float)
     return forces.sum(axis=0), _cross(r, forces).sum(axis=0)
+
+
+def aero_joint_torques(bird: BirdModel, trajectory, params: WingAeroParams, *,
+                       contact_pose=(0.0, 0.0, 0.0), source: str = "trajectory") -> np.ndarray:
+    """Change of the joint torques (n, nj) [N m] in ``bird.joint_names`` order due to wing
+    aerodynamics, in the set-up of :func:`aero_support_wrench` (root held at
+    ``contact_pose``): minus the joint rows of J^T f, i.e. RNEA with the aerodynamic
+    external forces minus RNEA without (exact: RNEA is linear in the external forces, so
+    the difference is taken at zero velocity and acceleration, with the forces of the
+    sample's own velocity)."""
+    if bird.kind != "ground":
+        raise InputError("support reactions need the ground model (planar root); "
+                         "load it with load_bird(..., 'ground')", field="kind", value=bird.kind)
+    model, data = bird.model, bird.data
+    cols = bird.columns_of(trajectory.joint_names, source)
+    qj = np.asarray(trajectory.q, dtype=float)[:, cols]
+    vj = np.asarray(trajectory.v, dtype=float)[:, cols]
+    n = qj.shape[0]
+    q = np.zeros(model.nq)
+    v = np.zeros(model.nv)
+    zero = np.zeros(model.nv)
+    q[:3] = contact_pose
+    out = np.zeros((n, model.nv - 3))
+    if _layout(bird, params).n_strips == 0:
+        return out
+    for i in range(n):
+        q[3:] = qj[i]
+        v[3:] = vj[i]
+        fext = aero_external_forces(bird, q, v, params)
+        out[i] = (pin.rnea(model, data, q, zero, zero, fext) - pin.rnea(model, data, q, zero, zero))[3:]
+    return out
 
 
 def aero_support_wrench(bird: BirdModel, trajectory, params: WingAeroParams, *,

@@ -43,12 +43,17 @@ def _nan_windows(n: int) -> StabilityWindows:
 
 
 def simulation_windows(result: SimulationResult, indices=None) -> StabilityWindows:
-    """Stability windows of a ground simulation at ``indices`` (default: every sample)."""
+    """Stability windows of a ground simulation at ``indices`` (default: every sample):
+    where some toe is loaded; elsewhere NaN but the acceleration angle, the ground force's
+    direction wherever the result defines it."""
     from ..stability import StabilityWindows, stability_windows
 
     idx = (np.arange(result.t.shape[0]) if indices is None
            else np.atleast_1d(np.asarray(indices, dtype=int)))
     out = _nan_windows(idx.size)
+    # the angle of the ground's force wherever it is defined (the result's series: above
+    # its force threshold), also where no toe is loaded (a penetrating toe's friction)
+    out.acceleration_angle_rad[:] = result.acceleration_angle[idx]
     f = result.contact_force[idx]
     p = result.contact_position[idx]
     g = result.com_position[idx]

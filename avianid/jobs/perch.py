@@ -117,16 +117,19 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None,
     ``bird``: ground-kind model (its root is held at the perch); ``trajectory``: sampled
     kinematics (t, q, v, a, joint_names) covering the model's joints.  ``aero``: optional
     :class:`avianid.dynamics.aero.WingAeroParams`; the support then also balances the wings'
-    blade-element forces (exact: RNEA is linear in external forces).  The CoM
-    acceleration and T_B stay the kinematic ones; the windows use the support force.
+    blade-element forces (exact: RNEA is linear in external forces), and the joint
+    torques those on the wings.  The CoM acceleration and T_B stay the kinematic ones; the
+    windows (and the acceleration angle) use the support force.
     """
     reactions = support_reactions(bird, trajectory, toe_off_time_s=toe_off_time_s)
     if aero is not None:
-        from ..dynamics.aero import aero_support_wrench
+        from ..dynamics.aero import aero_joint_torques, aero_support_wrench
 
         d = aero_support_wrench(bird, trajectory, aero)
         reactions = replace(reactions, force_world=reactions.force_world + d[:, :2],
-                            moment_contact=reactions.moment_contact + d[:, 2])
+                            moment_contact=reactions.moment_contact + d[:, 2],
+                            joint_torques=reactions.joint_torques
+                            + aero_joint_torques(bird, trajectory, aero))
     windows = perch_windows(reactions)
     return PerchResult(bird=bird, trajectory=trajectory, reactions=reactions, windows=windows,
                        summary=summarise(reactions, windows,
@@ -216,6 +219,12 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
                          f"({m.t_start:g} s, {m.t_end:g} s]; give a time within it",
                          source=None if options.toe_off_time_s is not None else str(trial.path),
                          field=where, value=T)
+    if m.t_start > VALID_T_OVER_T * T:  # t/T = t / T: time zero is the take-off's start
+        raise InputError(f"the kinematics start at {m.t_start:g} s, after t/T = {VALID_T_OVER_T} "
+                         f"(t / T with T = {T:g} s): t/T takes the file's t = 0 as the start of "
+                         "the take-off; shift the time column (and toe_off_time_s) so that the "
+                         "take-off starts at 0 s", source=str(trial.path), field="time_s",
+                         value=m.t_start)
     work_bound((m.t_end - m.t_start) / options.sample_step_s + 1, MAX_SAMPLES, "samples",
                "sample_step_s", f"use a coarser sample step (--sample-step, sample_step_s) or a "
                f"kinematics file spanning "

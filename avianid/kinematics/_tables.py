@@ -21,6 +21,8 @@ TIME_ALIASES = ("time_s", "time", "t")
 """Accepted names of the time column [s]."""
 
 _META_LINE = re.compile(r"^#\s*([A-Za-z_][A-Za-z0-9_]*)\s*:\s*(.*?)\s*$")
+_SPACED_META_LINE = re.compile(r"^#\s*([A-Za-z_][A-Za-z0-9_ \-]*?)\s*:\s*(.*?)\s*$")
+"""A ``# key: value`` line whose key has spaces or hyphens (``# toe-off time s: 0.09``)."""
 
 
 def _norm(name: str) -> str:
@@ -105,14 +107,33 @@ def _is_number(text: str) -> bool:
     return True
 
 
-def _read_metadata(lines: list[str], source: str) -> tuple[dict[str, tuple[str, int]], int]:
-    """``# key: value`` lines at the top: ({key: (value, line)}, index of first other line)."""
+def _read_metadata(lines: list[str], source: str,
+                   known=None) -> tuple[dict[str, tuple[str, int]], int]:
+    """``# key: value`` lines at the top: ({key: (value, line)}, index of first other line).
+
+    known: the caller's metadata keys, if any: a key written with spaces or hyphens is read
+    as the key it normalises to (like column names) when that is one of them, is an error
+    naming the nearest when it is close to one (a misspelt key must not pass as a
+    comment), and is a comment otherwise (``# recorded on: 2024-05-01``)."""
+    import difflib
+
     meta: dict[str, tuple[str, int]] = {}
     i = 0
     while i < len(lines) and (lines[i].startswith("#") or not lines[i].strip()):
         m = _META_LINE.match(lines[i])
+        if m is None and known is not None:
+            spaced = _SPACED_META_LINE.match(lines[i])
+            if spaced:
+                key = _norm(spaced.group(1))
+                close = difflib.get_close_matches(key, list(known), n=1, cutoff=0.85)
+                if key not in known and close:
+                    raise InputError(f"unknown metadata key '{spaced.group(1)}' (line {i + 1}): "
+                                     f"did you mean '{close[0]}'?", source=source,
+                                     field=spaced.group(1))
+                if key in known:
+                    m = spaced
         if m:
-            key = m.group(1).lower()
+            key = _norm(m.group(1))
             if key in meta:
                 raise InputError(f"metadata key given twice (lines {meta[key][1]} and "
                                  f"{i + 1})", source=source, field=key)

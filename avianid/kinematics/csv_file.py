@@ -474,8 +474,8 @@ def read_kinematics(path: str | Path, *, convention: str | None = None,
     source, lines = _read_lines(path)
     if not any(ln.strip() for ln in lines):
         raise InputError("is empty", source=source)
-    raw, start = _read_metadata(lines, source)
     known = set(_META_REQUIRED + _META_OPTIONAL)
+    raw, start = _read_metadata(lines, source, known)
     meta: dict[str, object] = {}
     extra = []
     for key, (value, line) in raw.items():

@@ -132,9 +132,9 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
     source, lines = _read_lines(path)
     if not any(ln.strip() for ln in lines):
         raise InputError("is empty", source=source)
-    raw, start = _read_metadata(lines, source)
-    meta = {k: v for k, (v, _) in raw.items()}
     allowed = {"fps", "unit", "y_axis", "facing", "source", "notes"}
+    raw, start = _read_metadata(lines, source, allowed)
+    meta = {k: v for k, (v, _) in raw.items()}
     for key, (_, line) in raw.items():
         if key not in allowed:
             raise InputError(f"unknown metadata key (line {line}); valid: "
