@@ -47,6 +47,27 @@ def mass(value: str) -> str:
     return species('total = { value = 1.42,', f'total = {{ value = {value},')
 
 
+def tilted_dove(extra_deg) -> str:
+    """The bundled dove trial (absolute convention) with extra_deg(t) [deg] added to every
+    segment angle: a tilted camera, or a foot that turns."""
+    from avianid._paths import KINEMATICS_DIR
+
+    out, header = [], None
+    for line in (KINEMATICS_DIR / "diamond_dove_perch.csv").read_text(encoding="utf-8").splitlines():
+        if line.startswith("#") or not line.strip():
+            out.append(line)
+        elif header is None:
+            header = line.split(",")
+            out.append(line)
+        else:
+            cells = line.split(",")
+            shift = extra_deg(float(cells[0]))
+            out.append(",".join(repr(float(c) + shift) if h in ("foot", "tarsometatarsus", "tibiotarsus",
+                                                                "femur", "body") else c
+                                for h, c in zip(header, cells, strict=True)))
+    return "\n".join(out) + "\n"
+
+
 # (id, files {name: text | bytes | callable(path)}, argv, the token the message must name)
 CASES = [
     # ---- the opener: kinematics -------------------------------------------------------
@@ -170,6 +191,14 @@ CASES = [
      "--scheduler"),
     ("sweep-workers-negative", {}, ["sweep", "x.toml", "--workers", "-1"], "--workers"),
     # ---- perch ----------------------------------------------------------------------------
+    # an absolute file's foot angle is not dropped where the model holds the foot level
+    ("perch-foot-tilted", {"k.csv": tilted_dove(lambda t: 20.0)}, ["perch", "k.csv"],
+     "the foot is at +20.0 deg"),
+    ("perch-foot-turning", {"k.csv": tilted_dove(lambda t: 30.0 * t / 0.165)}, ["perch", "k.csv"],
+     "'foot', row"),
+    ("ground-foot-tilted", {"k.csv": tilted_dove(lambda t: -12.0).replace(
+        "Geopelia cuneata (diamond dove)", "Numida meleagris")}, ["ground", "k.csv"],
+     "sloping ground"),
     ("perch-sample-step-zero", {}, ["perch", "--sample-step", "0"], "--sample-step"),
     ("perch-sample-step-nan", {}, ["perch", "--sample-step", "nan"], "--sample-step"),
     ("perch-sample-step-inf", {}, ["perch", "--sample-step", "inf"], "--sample-step"),

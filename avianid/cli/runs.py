@@ -11,10 +11,10 @@ from ._common import FORCE_HELP, NON_NEGATIVE, POSITIVE, figures, number, output
 OPTION_OF_FIELD = {"joint_stiffness": "--joint-stiffness", "joint_damping": "--joint-damping",
                    "actuation": "--actuation", "foot_stiffness": "--foot-stiffness",
                    "foot_damping": "--foot-damping", "mu": "--mu", "friction": "--friction",
-                   "foot": "--foot", "aero": "--aero", "wings": "--wings",
+                   "aero": "--aero", "wings": "--wings",
                    "species_dirs": "--species-dir", "dt_s": "--dt", "sample_step_s": "--sample-step"}
 # fields that also name a kinematics file's metadata key: mapped only when no file is named
-_OPTION_OF_FIELD_WITHOUT_FILE = {"toe_off_time_s": "--toe-off-time"}
+_OPTION_OF_FIELD_WITHOUT_FILE = {"toe_off_time_s": "--toe-off-time", "foot": "--foot"}
 
 
 def named_for_the_cli(err):

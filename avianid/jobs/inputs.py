@@ -184,8 +184,43 @@ def job_model(job: str, kinematics: str | Path | None, species, model: ModelOpti
     resolved = replace(model, wings=wings)
     if wings != first.wings:
         bird = job_bird(morph, resolved)
+    check_foot_level(job, kf)
     trial = trial_from_file(path, kf, wings=wings, cutoff_hz=cutoff_hz, interpolation=interpolation)
     return JobInputs(bird=bird, trial=trial, model=resolved, wings_reason=why)
+
+
+FOOT_LEVEL_TOLERANCE_DEG = 5.0
+"""How far from the horizontal an absolute-convention file's ``foot`` column may be where
+the model holds the foot level: the whole perch record, the start of a ground run."""
+
+
+def check_foot_level(job: str, kf) -> None:
+    """InputError where an absolute-convention file's foot is tilted where the job's model
+    holds it level (perch: every row, the foot welded to the perch; ground: the first row,
+    the foot standing on the ground, whose pitch the simulation then finds): the joint
+    angles come from differences of the segment angles, so the tilt would otherwise be
+    dropped without a word (a tilted camera, an inclined perch or slope)."""
+    import math
+
+    import numpy as np
+
+    phi = kf.root_pitch
+    if phi is None:
+        return
+    deg = np.degrees(np.angle(np.exp(1j * np.asarray(phi))))  # any 2 pi branch -> (-180, 180]
+    rows = deg if job == "perch" else deg[:1]
+    bad = np.flatnonzero(np.abs(rows) > FOOT_LEVEL_TOLERANCE_DEG)
+    if bad.size == 0:
+        return
+    i = int(bad[0])
+    held = ("holds the foot level on the perch throughout" if job == "perch" else
+            "starts with the foot level on the ground (the simulation then finds its pitch)")
+    slope = "an inclined perch" if job == "perch" else "sloping ground"
+    raise InputError(f"the foot is at {deg[i]:+.1f} deg to the horizontal at t = {kf.t[i]:g} s, "
+                     f"beyond +-{FOOT_LEVEL_TOLERANCE_DEG:g} deg: the {job} model {held}; if the "
+                     "camera was tilted, subtract the foot angle from every segment angle "
+                     f"({slope} is not modelled)", source=kf.source, field="foot", row=i + 1,
+                     value=math.radians(deg[i]))
 
 
 def job_trial(job: str, kinematics: str | Path | None, bird: BirdModel, *, wings: bool,
@@ -198,7 +233,7 @@ def job_trial(job: str, kinematics: str | Path | None, bird: BirdModel, *, wings
 
 
 __all__ = ["DEFAULT_SPECIES", "DEFAULT_TRIALS", "JobInputs", "ModelOptions", "job_bird",
-           "job_model", "job_morphology", "job_trial", "job_wings"]
+           "check_foot_level", "job_model", "job_morphology", "job_trial", "job_wings"]
 
 
 #: How far [m] a leg joint may dip below the support line before the motion is refused.
