@@ -92,6 +92,9 @@ CASES = [
      ["ground", "d/k.csv", "--out", "d", "--force"], "holds the input"),
     ("landmarks-out-is-the-input", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n"},
      ["landmarks", "l.csv", "--out", "l.csv"], "is the input"),
+    ("kinematics-time-in-ms", {"k.csv": kinematics_csv([(1000 * r[0], *r[1:]) for r in good_rows()],
+                                                       toe_off=100)},
+     ["kinematics", "k.csv"], "milliseconds"),
     ("kinematics-cutoff-negative", {"k.csv": kinematics_csv(good_rows())},
      ["kinematics", "k.csv", "--cutoff-hz", "-5"], "--cutoff-hz"),
     ("kinematics-dense-100kHz", {"k.csv": kinematics_csv(
@@ -105,6 +108,8 @@ CASES = [
     ("landmarks-out-missing-folder", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n"},
      ["landmarks", "l.csv", "--out", "no/such/a.csv"], "--out"),
     ("landmarks-fps-zero", {}, ["landmarks", "l.csv", "--fps", "0"], "--fps"),
+    ("landmarks-fps-against-the-times", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n0.002,1,2\n0.004,1,2\n"},
+     ["landmarks", "l.csv", "--fps", "1000"], "500 Hz"),
     ("landmarks-fps-nan", {}, ["landmarks", "l.csv", "--fps", "nan"], "--fps"),
     ("landmarks-variation-above-1", {}, ["landmarks", "l.csv", "--max-length-variation", "2"],
      "--max-length-variation"),
@@ -222,7 +227,10 @@ CASES = [
      ["perch", "k.csv", "--no-wings"], "overshoots"),
     ("perch-last-knot-at-1000s", {"k.csv": kinematics_csv(
         good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)], species=DOVE)}, ["perch", "k.csv", "--no-wings"],
-     "--sample-step"),
+     "spans 1000 s"),
+    ("perch-samples-beyond-the-bound", {"k.csv": kinematics_csv(
+        good_rows()[:-1] + [(9.0, 70, -80, 70, -60)], species=DOVE)},
+     ["perch", "k.csv", "--no-wings", "--sample-step", "1e-6"], "--sample-step"),
     ("perch-unknown-trial", {}, ["perch", "nothing"], "nothing"),
     # ---- the species the file names, the wings it has --------------------------------------
     ("perch-file-species-unknown", {"k.csv": kinematics_csv(good_rows(), species="Dodo ineptus")},
@@ -264,7 +272,9 @@ CASES = [
                                           "--foot-damping", "-0.1"], "--foot-damping"),
     ("ground-integrator-unknown", {}, ["ground", "--integrator", "euler"], "--integrator"),
     ("ground-last-knot-at-1000s", {"k.csv": kinematics_csv(
-        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)])}, ["ground", "k.csv"], "--dt"),
+        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)])}, ["ground", "k.csv"], "spans 1000 s"),
+    ("ground-steps-beyond-the-bound", {"k.csv": kinematics_csv(
+        good_rows()[:-1] + [(9.0, 70, -80, 70, -60)])}, ["ground", "k.csv", "--dt", "1e-8"], "--dt"),
     ("ground-wings-partial-metadata", {"k.csv": kinematics_csv(
         good_rows(), extra="# x_wing_upstroke_period_s: 0.1\n")},
      ["ground", "k.csv", "--wings"], "x_wing_elevation_amplitude_rad"),

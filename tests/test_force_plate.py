@@ -181,6 +181,22 @@ def test_bad_mot_and_records_that_do_not_cover_the_run(tmp_path):
         PerchOptions(force_plate_offset_s=0.1)
 
 
+def test_a_torque_without_its_point_and_a_record_in_milliseconds_are_errors(tmp_path):
+    """Nothing is silently dropped: a group's torque_z without the points of application
+    (the moment about the origin needs them), and times 1000 times too long."""
+    p = tmp_path / "loads.mot"
+    p.write_text("x\nendheader\ntime\tground_force_vx\tground_force_vy\tground_torque_z\n"
+                 "0\t1\t2\t0.1\n0.001\t1\t2\t0.1\n")
+    with pytest.raises(InputError, match="point of application") as err:
+        read_force_plate(p)
+    assert err.value.field == "ground_force_px" and "ground_torque_z" in str(err.value)
+    q = tmp_path / "ms.csv"
+    q.write_text("time_s,fx_n,fy_n\n" + "".join(f"{i * 1.0},0,1\n" for i in range(200)))
+    with pytest.raises(InputError, match="milliseconds") as err:
+        read_force_plate(q)
+    assert err.value.field == "time_s" and "ms.csv" in str(err.value)
+
+
 def _dove_plate(tmp_path, offset, sigma, seed=1):
     """A plate record from the bundled dove run (a reconstruction): its reaction on its own
     1 ms grid, held constant 0.1 s before and after, shifted by ``offset``, plus noise."""

@@ -52,6 +52,22 @@ def _check_time(t: np.ndarray, source: str | None = None, field_name: str = "t")
                 source=source, field=field_name, row=i + 1, value=float(t[i]))
 
 
+MAX_RECORD_SPAN_S = 10.0
+"""The longest time span a take-off record may have [s]: a take-off lasts well under a
+second, so a longer column is almost surely in milliseconds or frames."""
+
+
+def check_record_span(t: np.ndarray, source: str | None, field_name: str = "time_s") -> None:
+    """InputError where the times t [s] span more than :data:`MAX_RECORD_SPAN_S`."""
+    span = float(t[-1] - t[0])
+    if span > MAX_RECORD_SPAN_S:
+        raise InputError(f"the time column spans {span:g} s, but a take-off record lasts at most "
+                         f"a few seconds (limit {MAX_RECORD_SPAN_S:g} s): is the time in "
+                         "milliseconds (divide by 1000) or in frames (divide by the frame "
+                         "rate)? give it in seconds", source=source, field=field_name,
+                         value=span)
+
+
 def _check_units(units, n):
     units = ("rad",) * n if units is None else tuple(units)
     if len(units) != n or any(u not in _UNITS for u in units):

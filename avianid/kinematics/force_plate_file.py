@@ -53,6 +53,7 @@ import numpy as np
 
 from ..errors import InputError
 from ._tables import TIME_ALIASES, _norm, _parse_table, _read_lines, _read_metadata
+from ._validate import check_record_span
 from .mot import read_mot
 
 CSV_COLUMNS = ("time_s", "fx_n", "fy_n", "cop_x_m", "mz_n_m")
@@ -108,6 +109,7 @@ class ForcePlateRecord:
             raise InputError(f"time must increase strictly; {kind} time {float(t[i])!r} s after "
                              f"{float(t[i - 1])!r} s", source=self.source, field="time_s",
                              row=i + 1, value=float(t[i]))
+        check_record_span(t, self.source)
         t.setflags(write=False)
         f.setflags(write=False)
         object.__setattr__(self, "t", t)
@@ -172,6 +174,15 @@ def _read_external_loads(path) -> ForcePlateRecord:
     force = np.zeros((n, 2))
     moment = np.zeros(n)
     with_points = all("px" in c for c in groups.values())
+    for g, c in groups.items():
+        if not with_points and ("px" in c or "py" in c or "tz" in c):
+            given = [f"{g}force_{k}" if k != "tz" else f"{g}torque_z" for k in ("px", "py", "tz") if k in c]
+            lacking = [f"{h}force_px" for h, d in groups.items() if "px" not in d]
+            raise InputError(f"{', '.join(given)} given but {', '.join(lacking)} missing: the moment "
+                             "about the origin needs every group's point of application; add "
+                             "force_px and force_py to each group (0 where its torque is about "
+                             "the origin), or drop the points and torques", source=source,
+                             field=lacking[0])
     for c in groups.values():
         force += np.c_[c["vx"], c["vy"]]
         if with_points:

@@ -179,6 +179,14 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
 
     if time_kind == "time":
         t = data[:, frame_col]
+        steps = np.diff(t)
+        if fps is not None and steps.size and np.all(steps > 0):
+            rate = 1.0 / float(np.median(steps))
+            if abs(rate / fps - 1.0) > 0.01:  # a frame rate the times contradict
+                raise InputError(f"the file's time column ('{labels[frame_col]}') is sampled at "
+                                 f"{rate:.4g} Hz but the frame rate given is {fps:g} Hz; the "
+                                 "times are used as they are: drop --fps (and '# fps:') or fix "
+                                 "it", source=source, field="fps", value=fps)
     else:
         if fps is None:
             raise InputError("frames need a frame rate: pass --fps N (fps= in the API) or add "
