@@ -9,6 +9,7 @@ before and after.
 from __future__ import annotations
 
 import os
+import re
 import textwrap
 from pathlib import Path
 
@@ -204,6 +205,9 @@ CASES = [
     ("ground-foot-tilted", {"k.csv": tilted_dove(lambda t: -12.0).replace(
         "Geopelia cuneata (diamond dove)", "Numida meleagris")}, ["ground", "k.csv"],
      "sloping ground"),
+    ("ground-com-below-the-ground", {"s.toml": re.sub(r"cog_from_hip_y = \{ value = [-0-9.]+",
+                                                      "cog_from_hip_y = { value = -0.3", GUINEA_FOWL)},
+     ["ground", "--species", "s.toml"], "centre of mass goes"),
     ("perch-sample-step-zero", {}, ["perch", "--sample-step", "0"], "--sample-step"),
     ("perch-sample-step-nan", {}, ["perch", "--sample-step", "nan"], "--sample-step"),
     ("perch-sample-step-inf", {}, ["perch", "--sample-step", "inf"], "--sample-step"),

@@ -388,17 +388,20 @@ def test_perch_aerodynamics_add_the_aero_support_wrench():
     np.testing.assert_allclose(dry.reactions.force_world, r.force_world, rtol=1e-12)
 
 
-def test_perch_aerodynamics_keep_the_kinematic_joint_torques():
-    """The perch job with aerodynamics (run_perch(aero=...)) keeps the joint torques of the
-    kinematics, as the CLI's perch job does, instead of NaN."""
-    from avianid.dynamics import WingAeroParams
+def test_perch_aerodynamics_add_the_air_loads_to_the_joint_torques():
+    """The perch sweep case with aerodynamics (run_perch(aero=...), as the CLI's perch job):
+    the kinematic joint torques plus the air loads' (finite, not NaN)."""
+    from avianid.dynamics import WingAeroParams, aero_joint_torques
     from avianid.jobs import run_perch
 
     spec = sweep.spec_from_dict({"job": "perch", "base": {"kinematics": "synthetic"},
                                  "grid": {"aerodynamics": [False, True]}})
     dry, wet = (sweep.perch_case_result(c.params) for c in spec.cases)
     assert np.all(np.isfinite(wet.reactions.joint_torques))
-    np.testing.assert_array_equal(wet.reactions.joint_torques, dry.reactions.joint_torques)
+    air = aero_joint_torques(dry.bird, dry.trajectory, WingAeroParams())
+    assert np.max(np.abs(air)) > 1e-4
+    np.testing.assert_allclose(wet.reactions.joint_torques, dry.reactions.joint_torques + air,
+                               rtol=0, atol=1e-12)
     direct = run_perch(dry.bird, dry.trajectory, sweep.SYNTHETIC_TOE_OFF_S, aero=WingAeroParams())
     assert sweep.run_perch_case(spec.cases[1].params)["peak_vertical_force_over_weight"] == (
         direct.summary["peak_vertical_force_over_weight"])

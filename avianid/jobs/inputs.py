@@ -243,7 +243,8 @@ SUPPORT_TOLERANCE_M = 1e-3
 def check_motion(bird: BirdModel, traj, source: str) -> None:
     """Refuse a sampled motion (``traj``: the trajectory at the job's own sampling) whose
     joints leave the model's ranges between the file's knots (a spline overshoot), or that
-    puts the knee, hip or intertarsal joint below the support (perch line or ground)."""
+    puts the knee, hip or intertarsal joint, or the whole-body CoM, below the support (perch
+    line or ground)."""
     import numpy as np
     import pinocchio as pin
 
@@ -284,3 +285,13 @@ def check_motion(bird: BirdModel, traj, source: str) -> None:
                     f"{traj.t[i]:.6g} s: the leg would pass through the perch or ground; check "
                     "the file's angle signs and convention", source=source, field=n,
                     value=float(traj.t[i]))
+        com_y = float(pin.centerOfMass(model, data, configurations[i], False)[1])
+        if com_y < ground - SUPPORT_TOLERANCE_M:
+            morph = bird.morphology
+            species = f" ({morph.path or morph.name})" if morph is not None else ""
+            raise InputError(
+                f"the whole-body centre of mass goes {1e3 * (ground - com_y):.1f} mm below the "
+                f"support at t = {traj.t[i]:.6g} s: the body would be in the perch or ground, "
+                "and no stability window exists; check the species' body.cog_from_hip_y (and "
+                f"its other positions){species} and the file's angle signs", source=source,
+                field="centre of mass", value=float(traj.t[i]))
