@@ -3,6 +3,7 @@
 import math
 import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -59,13 +60,30 @@ def test_documented_example_reads_and_converts(tmp_path):
     md = kf.metadata
     assert (md.species, md.convention, md.angle_unit, md.provenance, md.sampling) == (
         "Numida meleagris", "anatomical", "deg", "reconstructed", "knots")
-    assert md.toe_off_time_s == 0.1
+    assert md.toe_off_time_s == 0.09
     q = kf.relative()
-    # first row: toe 60, ankle 60, knee 80, hip 60 (included, deg) -> relative, by definition
-    expected = np.radians([60.0, 60.0 - 180.0, 180.0 - 80.0, -60.0])
+    # first row: toe 141.6, ankle 38.9, knee 40.3, hip 139.7 (included, deg) -> relative
+    expected = np.radians([141.6, 38.9 - 180.0, 180.0 - 40.3, -139.7])
     np.testing.assert_allclose(q[0], expected, atol=1e-12)
     m = kf.motion()
     np.testing.assert_allclose(m.evaluate(kf.t)[0], q, atol=1e-12)  # through every knot
+
+
+def test_the_readme_example_is_the_documented_one_and_the_jobs_run_it(tmp_path):
+    """The README's example file (its "File format" block) is the module's, and perch and
+    ground run it as it is (a take-off is found)."""
+    from avianid.jobs.ground import GroundOptions, ground_job
+    from avianid.jobs.perch import PerchOptions, perch_job
+
+    readme = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8")
+    section = readme[readme.index("### File format"):]
+    example = re.search(r"```text\n(.*?)```", section, re.S).group(1)
+    assert example == re.search(r"```text\n(.*?)```", aio.__doc__, re.S).group(1)
+    path = write(tmp_path, example)
+    ground = ground_job(GroundOptions(kinematics=path)).result.simulation.summary
+    assert 0.05 < ground.take_off_time_s < 0.14
+    perch = perch_job(PerchOptions(kinematics=path, compare_without_wings=False))
+    assert perch.result.summary["peak_vertical_force_over_weight"] > 1.0
 
 
 def test_kinematics_round_trip_all_conventions(tmp_path):
