@@ -384,7 +384,15 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
         from ..dynamics.contact import ground_contact
 
         contact = _named_for_the_options(ground_contact, k, options.friction, options.mu)
-    result = _named_for_the_options(run_ground, bird, motion, contact, settings, aero=aero, **extra)
+    try:
+        result = _named_for_the_options(run_ground, bird, motion, contact, settings, aero=aero, **extra)
+    except InputError as err:
+        if trial is None or err.source is not None or err.field != "initial posture":
+            raise
+        # the start posture is the file's: name it
+        prefix = str(InputError("", field=err.field))
+        raise InputError(str(err)[len(prefix):], source=str(trial.path), field=err.field,
+                         value=err.value) from err
     act = extra.get("actuation")
     toe_off = trial.toe_off_time_s if trial is not None else None
     info = {"job": "ground", "species": bird.morphology.name,

@@ -209,7 +209,7 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
                          f"the model has none ({inputs.wings_reason}); drop the aero option",
                          source=str(trial.path), field="aero")
     T = options.toe_off_time_s if options.toe_off_time_s is not None else trial.toe_off_time_s
-    if not T:
+    if T is None:
         raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
                          "or pass --toe-off-time", source=str(trial.path), field="toe_off_time_s")
     m = trial.motion

@@ -72,6 +72,12 @@ def _parse_table(lines: list[str], start: int, source: str, *, delimiter: str = 
     rows = list(split(body))
     if labels is None:
         labels = [c.strip() for c in rows[0]]
+        if delimiter == "," and len(labels) == 1:
+            for other, name in ((";", "semicolons"), ("\t", "tabs")):
+                if other in labels[0]:
+                    raise InputError(f"the header (line {start + 1}) is separated by {name}; "
+                                     "the file must be comma-separated (CSV): replace the "
+                                     f"{name} with commas", source=source, field=labels[0][:40])
         rows = rows[1:]
         first_line = start + 2  # 1-based line of the first data row
         if any(not lab for lab in labels):
@@ -92,8 +98,10 @@ def _parse_table(lines: list[str], start: int, source: str, *, delimiter: str = 
         if len(cells) != len(labels):
             # name the first missing column, or the last one if there are extra fields
             col = labels[len(cells)] if len(cells) < len(labels) else labels[-1]
+            hint = ("; '#' lines (metadata, comments) belong before the header, not among the "
+                    "data" if cells and cells[0].lstrip().startswith("#") else "")
             raise InputError(f"has {len(cells)} field(s) but the header has {len(labels)} "
-                             f"(line {line})", source=source, field=col, row=r)
+                             f"(line {line}){hint}", source=source, field=col, row=r)
         for c, cell in enumerate(cells):
             data[r - 1, c] = _parse_float(cell, source, labels[c], r, line)
     return labels, data
