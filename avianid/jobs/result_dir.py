@@ -114,6 +114,10 @@ def write_result(out: str | Path, job: PerchJob | GroundJob, *,
         write_csv(stage / TIMESERIES_FILE, cols,
                   header_lines=[f"avianid {name} result; units in the column names; angles in deg"
                                 " except the replay columns (rad)",
+                                "replay columns (what the viewer draws, SI units): replay_t [s], "
+                                "q_<coordinate> [m or rad], com_x/_y [m], net_acc_x/_y [m/s^2], "
+                                "cop_x/_y [m], window*_rear/_front [rad], contact<k>_x/_y [m], "
+                                "contact<k>_fx/_fy [N]",
                                 "kinematics: " + ("RECONSTRUCTED (not measured)"
                                                   if info.get("reconstructed") else
                                                   "as given by the user")])
