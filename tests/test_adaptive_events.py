@@ -62,6 +62,29 @@ def test_evaluation_breakdown_adds_up(ground):
     assert ref.evaluation_breakdown is None  # RK4 does not count by purpose
 
 
+@pytest.mark.slow
+def test_a_light_bird_beyond_the_stability_bound_crosses_no_switch_on_a_diverged_trial():
+    """The guinea fowl at 50 g (its damper then decays at ~1e5 /s): trial steps far beyond
+    Dormand-Prince's stability bound leave the contact mode by their own error, and a
+    crossing of such a 'switch' along their polynomial once carried a state of 1e11 m
+    across (the run failed: a toe 'sank 2.8e13 mm').  The run now completes and agrees
+    with RK4 at 1e-6 s (which is stable there)."""
+    from avianid.model.morphology import load_species
+
+    morph = load_species("guinea_fowl")
+    light = load_bird(morph.scaled(mass=0.05 / morph.mass_kg), "ground", wings=False)
+    motion = load_trial(DEFAULT_TRIALS["ground"], wings=False, limits=light.joint_limits()).motion
+
+    def run(**kw):
+        st = SimulationSettings(t_end_s=0.1, **kw)
+        return run_ground(light, motion, "firm", st).simulation.summary
+
+    fast, ref = run(integrator="adaptive"), run(integrator="rk4", dt_s=1e-6)
+    assert ref.take_off_time_s is not None and fast.take_off_time_s is not None
+    assert abs(fast.take_off_speed_m_s / ref.take_off_speed_m_s - 1) < 1e-4
+    assert abs(fast.take_off_angle_deg - ref.take_off_angle_deg) < 0.02
+
+
 def test_illinois_brackets_a_closed_form_root():
     calls = []
 

@@ -270,15 +270,34 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             # the switch lies within eps of t: step across it along the dense output
             # (over <= eps the straddling step's interpolant is as good as any step)
             dt_cross = tau_r
+            crossed_it = False
             while True:
                 s_x = _dense_state(s, Q, h, dt_cross / h)
                 kx, gx, auxx = evaluate_at(t + dt_cross, s_x)
                 bd["crossing"] += 1
                 if contact_mode(auxx) != mode:
+                    crossed_it = True
                     break
-                if dt_cross >= h:
-                    raise SimulationError("could not cross a contact switch; use 'rk4'", time=t)
+                if dt_cross >= h or dt_cross >= _MAX_CROSSING_EVENT_WIDTHS * eps:
+                    break
                 dt_cross = min(h, 2.0 * dt_cross)
+            if crossed_it:
+                # this close to the step's start the polynomial is the Euler step from s to
+                # well within the tolerance, unless the trial was beyond the stability bound
+                # (its stages, and the switch it shows, its own error): then trust neither
+                dev = max(abs(a - (b + dt_cross * d)) / (atol + rtol * max(abs(a), abs(b)))
+                          for a, b, d in zip(s_x, s, k1, strict=True))
+                crossed_it = dev <= 1.0
+            if not crossed_it:
+                # the mode does not change where this trial's polynomial put the switch, or
+                # the polynomial is not to be trusted there: it carries nothing across;
+                # retry with a shorter step, which locates the switch anew
+                if h <= 64.0 * eps:
+                    raise SimulationError("could not cross a contact switch; use 'rk4'", time=t)
+                bd["rejected"] += 6
+                h *= 0.25
+                rejected = True
+                continue
             t_x = t + dt_cross
             crossed(t, s, t_x, s_x, auxx, t + tau_r)
             t, s, k1, g1, aux1, mode = t_x, s_x, kx, gx, auxx, contact_mode(auxx)
@@ -338,6 +357,12 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     if not mon.out_t or mon.out_t[-1] < t1 - 1e-12:
         mon.out_t.append(t1)
         mon.out_s.append(s)
+
+
+_MAX_CROSSING_EVENT_WIDTHS = 64.0
+"""How far past a located switch (in event tolerances) a crossing may walk along the
+straddling trial's dense output looking for the new contact mode before it gives that
+polynomial up (the bundled runs cross within one or two tolerances)."""
 
 
 def _fill_dense_outputs(out_s: list, pending: list) -> None:
