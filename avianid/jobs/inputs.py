@@ -285,7 +285,8 @@ def check_motion(bird: BirdModel, traj, source: str) -> None:
                     f"{traj.t[i]:.6g} s: the leg would pass through the perch or ground; check "
                     "the file's angle signs and convention", source=source, field=n,
                     value=float(traj.t[i]))
-        com_y = float(pin.centerOfMass(model, data, configurations[i], False)[1])
+        # the CoM of the placements forwardKinematics just computed
+        com_y = float(pin.centerOfMass(model, data, pin.KinematicLevel.POSITION, False)[1])
         if com_y < ground - SUPPORT_TOLERANCE_M:
             morph = bird.morphology
             species = f" ({morph.path or morph.name})" if morph is not None else ""
