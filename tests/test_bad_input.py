@@ -239,7 +239,7 @@ CASES = [
      ["perch", "k.csv", "--no-wings"], "overshoots"),
     ("perch-last-knot-at-1000s", {"k.csv": kinematics_csv(
         good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)], species=DOVE)}, ["perch", "k.csv", "--no-wings"],
-     "spans 1000 s"),
+     "--sample-step"),
     ("perch-samples-beyond-the-bound", {"k.csv": kinematics_csv(
         good_rows()[:-1] + [(9.0, 70, -80, 70, -60)], species=DOVE)},
      ["perch", "k.csv", "--no-wings", "--sample-step", "1e-6"], "--sample-step"),
@@ -284,7 +284,7 @@ CASES = [
                                           "--foot-damping", "-0.1"], "--foot-damping"),
     ("ground-integrator-unknown", {}, ["ground", "--integrator", "euler"], "--integrator"),
     ("ground-last-knot-at-1000s", {"k.csv": kinematics_csv(
-        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)])}, ["ground", "k.csv"], "spans 1000 s"),
+        good_rows()[:-1] + [(1000.0, 70, -80, 70, -60)])}, ["ground", "k.csv"], "--dt"),
     ("ground-steps-beyond-the-bound", {"k.csv": kinematics_csv(
         good_rows()[:-1] + [(9.0, 70, -80, 70, -60)])}, ["ground", "k.csv", "--dt", "1e-8"], "--dt"),
     ("ground-wings-partial-metadata", {"k.csv": kinematics_csv(
@@ -348,6 +348,26 @@ def test_bad_input_gives_one_line(tmp_path, monkeypatch, capsys, files, argv, to
     assert token.lower() in lines[0].lower(), err
     assert "Traceback" not in err
     assert _tree(tmp_path) == before, "output written"
+
+
+def test_outputs_that_destroy_no_input_are_taken(tmp_path, monkeypatch, capsys):
+    """The input check looks at the arguments that name files only: an --out named like the
+    command or a species, written twice, is a result replaced; a sweep's --out may hold its
+    spec (a sweep adds files); a perch file whose foot turns after the toe-off is taken."""
+    from avianid._paths import SWEEPS_DIR
+
+    monkeypatch.chdir(tmp_path)
+    for argv in (["perch", "--no-wings", "--json", "--out", "perch"],
+                 ["perch", "--no-wings", "--json", "--species", "diamond_dove", "--out", "diamond_dove"]):
+        assert main(argv) == 0
+        assert main(argv) == 0, capsys.readouterr().err
+    (tmp_path / "res").mkdir()
+    spec = tmp_path / "res" / "stiffness.toml"
+    spec.write_text((SWEEPS_DIR / "stiffness.toml").read_text(encoding="utf-8"), encoding="utf-8")
+    assert main(["sweep", str(spec), "--out", "res", "--workers", "0"]) == 0, capsys.readouterr().err
+    turned = tilted_dove(lambda t: 20.0 if t > 0.2 else 0.0)  # the last knot, after T = 0.165 s
+    (tmp_path / "k.csv").write_text(turned, encoding="utf-8")
+    assert main(["perch", "k.csv", "--json"]) == 0, capsys.readouterr().err
 
 
 def test_corpus_is_large_and_distinct():

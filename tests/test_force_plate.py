@@ -195,6 +195,9 @@ def test_a_torque_without_its_point_and_a_record_in_milliseconds_are_errors(tmp_
     with pytest.raises(InputError, match="milliseconds") as err:
         read_force_plate(q)
     assert err.value.field == "time_s" and "ms.csv" in str(err.value)
+    long = tmp_path / "long.csv"  # a long record in seconds is fine (the offset aligns it)
+    long.write_text("time_s,fx_n,fy_n\n" + "".join(f"{i * 1e-3!r},0,1\n" for i in range(12001)))
+    assert read_force_plate(long).t[-1] == 12.0
 
 
 def _dove_plate(tmp_path, offset, sigma, seed=1):

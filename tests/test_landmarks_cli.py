@@ -245,3 +245,23 @@ def test_short_clip_without_out_reports_instead_of_failing(tmp_path):
                 "--out", str(tmp_path / "a.csv"))
     assert r.returncode != 0 and "--cutoff-hz" in r.stderr
     assert not (tmp_path / "a.csv").exists()
+
+
+def test_a_frame_rate_agrees_with_times_rounded_to_the_millisecond(tmp_path):
+    """The times of a 240 fps file written to the millisecond step 4 and 5 ms: its mean
+    rate is 240 Hz, so '# fps: 240' agrees with them; a frame rate they contradict is an
+    error."""
+    import numpy as np
+
+    from avianid.errors import InputError
+    from avianid.kinematics import read_landmarks
+
+    t = np.round(np.arange(40) / 240, 3)
+    rows = "".join(f"{x:.3f},{0.01 * i},{0.1}\n" for i, x in enumerate(t))
+    good = tmp_path / "lm240.csv"
+    good.write_text("# fps: 240\ntime_s,hip_x,hip_y\n" + rows)
+    assert read_landmarks(good).t[-1] == t[-1]
+    bad = tmp_path / "lm250.csv"
+    bad.write_text("# fps: 200\ntime_s,hip_x,hip_y\n" + rows)
+    with pytest.raises(InputError, match=r"sampled at 24[0-9.]* Hz but the frame rate given is 200 Hz"):
+        read_landmarks(bad)

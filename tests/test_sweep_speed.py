@@ -99,6 +99,25 @@ def test_a_remembered_pass_does_not_hide_a_failing_motion():
     assert len(checked_motions._passed) == 1  # failures are not kept
 
 
+def test_a_remembered_geometry_pass_still_checks_the_com():
+    """The geometry key leaves out the inertias, but the CoM's height depends on them: a
+    CoG moved into the ground on a remembered geometry is still refused."""
+    import dataclasses
+
+    from avianid.model.bird import load_bird
+
+    bird = _bird()
+    motion = _trial_motion(bird)
+    n = _n(motion)
+    checked_motions.check_motion_once(bird, motion, n, "trial")
+    morph = bird.morphology
+    sunk = load_bird(dataclasses.replace(morph, cog_from_hip_m=(morph.cog_from_hip_m[0], -0.3)),
+                     "ground", wings=False)
+    assert checked_motions.geometry_key(sunk) == checked_motions.geometry_key(bird)
+    with pytest.raises(InputError, match="centre of mass goes"):
+        checked_motions.check_motion_once(sunk, motion, n, "trial")
+
+
 def test_a_pass_on_one_geometry_is_not_taken_for_another():
     bird = _bird()
     motion = _trial_motion(bird)

@@ -63,13 +63,28 @@ def output(args, option: str, *, directory: bool, replaced_whole: bool = True) -
     name = option.lstrip("-").replace("-", "_")
     value = getattr(args, name, None)
     if value:
-        # every other path argument is an input the output must not destroy
-        inputs = [v for k, v in vars(args).items() if k != name and isinstance(v, (str, Path))]
-        inputs += [x for k, v in vars(args).items() if k != name and isinstance(v, list)
-                   for x in v if isinstance(x, (str, Path))]
-        if directory and not replaced_whole:
-            inputs = []
+        inputs = [] if directory and not replaced_whole else input_paths(args)
         check_output(value, option, directory=directory, inputs=inputs)
+
+
+INPUT_ARGUMENTS = ("file", "kinematics", "spec", "force_plate", "result_dir", "species",
+                   "species_dir")
+"""The arguments of any command that name files or directories it reads (a species only
+as a TOML path; names, choices and the command itself are not paths)."""
+
+
+def input_paths(args) -> list:
+    """The paths among ``args``' :data:`INPUT_ARGUMENTS` (an output must not destroy them)."""
+    out = []
+    for key in INPUT_ARGUMENTS:
+        value = getattr(args, key, None)
+        for v in value if isinstance(value, list) else [value]:
+            if not isinstance(v, (str, Path)):
+                continue
+            if key == "species" and not str(v).lower().endswith(".toml"):
+                continue
+            out.append(v)
+    return out
 
 
 def print_json(obj) -> None:

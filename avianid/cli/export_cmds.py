@@ -21,6 +21,11 @@ def _model_given(args) -> bool:
 def _cmd_export_opensim(args) -> int:
     from ..jobs.export_opensim import export_opensim
 
+    if args.result_dir is not None and args.allow_implausible:
+        from ..errors import InputError
+
+        raise InputError("a result directory carries its own morphology (its run.json records "
+                         "allow_implausible); drop the flag", field="--allow-implausible")
     output(args, "--out", directory=True)
     info = export_opensim(args.out, result_dir=args.result_dir, species=args.species,
                           model=_model_options(args, _model_given(args)), step_s=args.step,

@@ -72,7 +72,7 @@ def _cmd_sweep(args) -> int:
             raise InputError(f"{args.scheduler!r} is not a Dask scheduler address; give "
                              "tcp://HOST:PORT (or tls://, ws://, wss://, ucx://, inproc://)",
                              field="--scheduler", value=args.scheduler)
-    output(args, "--out", directory=True)
+    output(args, "--out", directory=True, replaced_whole=False)  # a sweep adds its cases' files
     with case_limit(args.max_cases or MAX_CASES):
         return run_from_args(args)
 

@@ -9,7 +9,9 @@ their placements, limits and q indices, and the support frames), never its inert
 the key is a digest of exactly those (:func:`geometry_key`), of the motion's content
 (:meth:`avianid.kinematics.trajectory.JointMotion.content_key`) and of the sample count.
 Only passes are kept: a failing check runs again and raises the same error, naming the
-caller's source.  A motion with analytic parts, or a model with a joint type whose
+caller's source.  The whole-body CoM's height above the support depends on the inertias
+too, so where the geometry check is remembered it is checked again on its own (on at most
+:data:`COM_CHECK_SAMPLES` samples).  A motion with analytic parts, or a model with a joint type whose
 parameters the key does not read, is always checked.
 """
 
@@ -21,7 +23,10 @@ from collections import OrderedDict
 import numpy as np
 
 from ..model.bird import BirdModel
-from .inputs import SUPPORT_TOLERANCE_M, check_motion
+from .inputs import SUPPORT_TOLERANCE_M, check_com_above_support, check_motion
+
+COM_CHECK_SAMPLES = 200
+"""Samples of the CoM check where the geometry check was remembered."""
 
 MEMORY_ENTRIES = 256
 """Most (geometry, motion, sample count) passes kept (the least recently used go first)."""
@@ -96,6 +101,11 @@ def check_motion_once(bird: BirdModel, motion, n_samples: int, source: str) -> N
                            digest_size=20).digest())
     if key is not None and key in _passed:
         _passed.move_to_end(key)
+        # the geometry passed; the CoM depends on the inertias too (a CoG shift): checked
+        # again, on a coarser sampling (a gross error: a CoM in the ground)
+        n = min(int(n_samples), COM_CHECK_SAMPLES)
+        check_com_above_support(bird, motion.sample(np.linspace(motion.t_start, motion.t_end, n)),
+                                source)
         return
     check_motion(bird, motion.sample(np.linspace(motion.t_start, motion.t_end, n_samples)),
                  source)

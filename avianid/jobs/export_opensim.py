@@ -298,7 +298,8 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
                      "coordinates_source": motion.source, "inverse_dynamics_output": id_output})
         if loaded.info.get("aero"):
             info["warning"] = ("the result's blade-element wing forces are not exported: "
-                               "OpenSim's inverse dynamics leaves them out of the reactions")
+                               "OpenSim's inverse dynamics leaves them out of the reactions "
+                               "and the joint torques (avianid's result has them in both)")
     return info
 
 

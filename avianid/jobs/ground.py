@@ -24,7 +24,7 @@ from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from ..simulate import SimulationSettings, simulate
 from .checked_motions import check_motion_once
-from .inputs import ModelOptions, as_dirs, job_bird, job_model
+from .inputs import ModelOptions, as_dirs, check_foot_level, job_bird, job_model
 
 MAX_STEPS = 5_000_000
 """Most integration steps (span / dt) one ground job may take (refused up front past it)."""
@@ -338,6 +338,7 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
                            cutoff_hz=options.cutoff_hz, species_dirs=options.species_dirs,
                            interpolation=options.interpolation)
         trial, opts, wings_reason = inputs.trial, inputs.model, inputs.wings_reason
+        check_foot_level("ground", trial.file)
         bird = inputs.bird if bird is None else bird
         motion = trial.motion
     elif bird is None:

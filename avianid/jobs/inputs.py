@@ -184,7 +184,6 @@ def job_model(job: str, kinematics: str | Path | None, species, model: ModelOpti
     resolved = replace(model, wings=wings)
     if wings != first.wings:
         bird = job_bird(morph, resolved)
-    check_foot_level(job, kf)
     trial = trial_from_file(path, kf, wings=wings, cutoff_hz=cutoff_hz, interpolation=interpolation)
     return JobInputs(bird=bird, trial=trial, model=resolved, wings_reason=why)
 
@@ -194,12 +193,13 @@ FOOT_LEVEL_TOLERANCE_DEG = 5.0
 the model holds the foot level: the whole perch record, the start of a ground run."""
 
 
-def check_foot_level(job: str, kf) -> None:
+def check_foot_level(job: str, kf, toe_off_time_s: float | None = None) -> None:
     """InputError where an absolute-convention file's foot is tilted where the job's model
-    holds it level (perch: every row, the foot welded to the perch; ground: the first row,
-    the foot standing on the ground, whose pitch the simulation then finds): the joint
-    angles come from differences of the segment angles, so the tilt would otherwise be
-    dropped without a word (a tilted camera, an inclined perch or slope)."""
+    holds it level (perch: every row up to the toe-off ``toe_off_time_s``, the foot welded
+    to the perch; ground: the first row, the foot standing on the ground, whose pitch the
+    simulation then finds): the joint angles come from differences of the segment angles,
+    so the tilt would otherwise be dropped without a word (a tilted camera, an inclined
+    perch or slope)."""
     import math
 
     import numpy as np
@@ -208,12 +208,15 @@ def check_foot_level(job: str, kf) -> None:
     if phi is None:
         return
     deg = np.degrees(np.angle(np.exp(1j * np.asarray(phi))))  # any 2 pi branch -> (-180, 180]
-    rows = deg if job == "perch" else deg[:1]
+    if job == "perch":
+        rows = deg if toe_off_time_s is None else deg[np.asarray(kf.t) <= toe_off_time_s + 1e-12]
+    else:
+        rows = deg[:1]
     bad = np.flatnonzero(np.abs(rows) > FOOT_LEVEL_TOLERANCE_DEG)
     if bad.size == 0:
         return
     i = int(bad[0])
-    held = ("holds the foot level on the perch throughout" if job == "perch" else
+    held = ("holds the foot level on the perch until the toe-off" if job == "perch" else
             "starts with the foot level on the ground (the simulation then finds its pitch)")
     slope = "an inclined perch" if job == "perch" else "sloping ground"
     raise InputError(f"the foot is at {deg[i]:+.1f} deg to the horizontal at t = {kf.t[i]:g} s, "
@@ -286,13 +289,40 @@ def check_motion(bird: BirdModel, traj, source: str) -> None:
                     "the file's angle signs and convention", source=source, field=n,
                     value=float(traj.t[i]))
         # the CoM of the placements forwardKinematics just computed
-        com_y = float(pin.centerOfMass(model, data, pin.KinematicLevel.POSITION, False)[1])
-        if com_y < ground - SUPPORT_TOLERANCE_M:
-            morph = bird.morphology
-            species = f" ({morph.path or morph.name})" if morph is not None else ""
-            raise InputError(
-                f"the whole-body centre of mass goes {1e3 * (ground - com_y):.1f} mm below the "
-                f"support at t = {traj.t[i]:.6g} s: the body would be in the perch or ground, "
-                "and no stability window exists; check the species' body.cog_from_hip_y (and "
-                f"its other positions){species} and the file's angle signs", source=source,
-                field="centre of mass", value=float(traj.t[i]))
+        _check_com_height(bird, model, data, ground, float(traj.t[i]), source)
+
+
+def _check_com_height(bird, model, data, ground: float, t: float, source: str) -> None:
+    """InputError where the whole-body CoM of the placements in ``data`` lies below the
+    support height ``ground`` [m] (by more than the tolerance) at time t [s]."""
+    import pinocchio as pin
+
+    com_y = float(pin.centerOfMass(model, data, pin.KinematicLevel.POSITION, False)[1])
+    if com_y < ground - SUPPORT_TOLERANCE_M:
+        morph = bird.morphology
+        species = f" ({morph.path or morph.name})" if morph is not None else ""
+        raise InputError(
+            f"the whole-body centre of mass goes {1e3 * (ground - com_y):.1f} mm below the "
+            f"support at t = {t:.6g} s: the body would be in the perch or ground, and no "
+            "stability window exists; check the species' body.cog_from_hip_y (and its other "
+            f"positions){species} and the file's angle signs", source=source,
+            field="centre of mass", value=t)
+
+
+def check_com_above_support(bird: BirdModel, traj, source: str) -> None:
+    """The CoM part of :func:`check_motion` alone, at every sample of ``traj`` (it reads the
+    model's inertias, which a remembered geometry check does not)."""
+    import numpy as np
+    import pinocchio as pin
+
+    names = [n for n in bird.joint_names if n in traj.joint_names]
+    q = np.asarray(traj.q)[:, [list(traj.joint_names).index(n) for n in names]]
+    model, data = bird.model, bird.model.createData()
+    support = [bird.frames[n] for n in ("perch_contact", "rear_toe", "front_toe") if n in bird.frames]
+    configuration = np.zeros(model.nq)
+    columns = [bird.joint_q_index(n) for n in names]
+    for i in range(len(q)):
+        configuration[columns] = q[i]
+        pin.forwardKinematics(model, data, configuration)
+        ground = min(float(pin.updateFramePlacement(model, data, f).translation[1]) for f in support)
+        _check_com_height(bird, model, data, ground, float(traj.t[i]), source)

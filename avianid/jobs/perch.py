@@ -25,7 +25,7 @@ from ..errors import InputError
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from .force_plate import ForcePlateComparison, check_force_plate_options, force_plate_comparison, perch_loads
-from .inputs import ModelOptions, as_dirs, check_motion, job_bird, job_model
+from .inputs import ModelOptions, as_dirs, check_foot_level, check_motion, job_bird, job_model
 from .sign_changes import DEFAULT_MIN_HOLD_OVER_T, sign_change_summary
 
 MAX_SAMPLES = 200_000
@@ -212,6 +212,7 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
     if T is None:
         raise InputError("no toe-off time: add '# toe_off_time_s: ...' to the file's metadata "
                          "or pass --toe-off-time", source=str(trial.path), field="toe_off_time_s")
+    check_foot_level("perch", trial.file, T)
     m = trial.motion
     if not m.t_start < T <= m.t_end + 1e-9:
         where = "toe_off_time_s"

@@ -52,20 +52,23 @@ def _check_time(t: np.ndarray, source: str | None = None, field_name: str = "t")
                 source=source, field=field_name, row=i + 1, value=float(t[i]))
 
 
-MAX_RECORD_SPAN_S = 10.0
-"""The longest time span a take-off record may have [s]: a take-off lasts well under a
-second, so a longer column is almost surely in milliseconds or frames."""
+MAX_SAMPLE_STEP_S = 0.25
+"""The longest typical time step [s] of a take-off record (kinematics knots or frames, force
+plates): a take-off lasts well under a second, so a median step this long means a time
+column in milliseconds or frames."""
 
 
-def check_record_span(t: np.ndarray, source: str | None, field_name: str = "time_s") -> None:
-    """InputError where the times t [s] span more than :data:`MAX_RECORD_SPAN_S`."""
-    span = float(t[-1] - t[0])
-    if span > MAX_RECORD_SPAN_S:
-        raise InputError(f"the time column spans {span:g} s, but a take-off record lasts at most "
-                         f"a few seconds (limit {MAX_RECORD_SPAN_S:g} s): is the time in "
-                         "milliseconds (divide by 1000) or in frames (divide by the frame "
-                         "rate)? give it in seconds", source=source, field=field_name,
-                         value=span)
+def check_time_unit(t: np.ndarray, source: str | None, field_name: str = "time_s") -> None:
+    """InputError where the median step of the times t [s] exceeds :data:`MAX_SAMPLE_STEP_S`
+    (a long record in seconds passes; one in milliseconds or frame numbers does not)."""
+    if t.size < 2:
+        return
+    step = float(np.median(np.diff(t)))
+    if step > MAX_SAMPLE_STEP_S:
+        raise InputError(f"the time column's median step is {step:g} s, but a take-off record "
+                         f"is sampled far more finely (limit {MAX_SAMPLE_STEP_S:g} s): is the time "
+                         "in milliseconds (divide by 1000) or in frames (divide by the frame "
+                         "rate)? give it in seconds", source=source, field=field_name, value=step)
 
 
 def _check_units(units, n):

@@ -135,7 +135,7 @@ from ._tables import (
     _read_lines,
     _read_metadata,
 )
-from ._validate import _check_finite, check_record_span
+from ._validate import _check_finite, check_time_unit
 from .angles import ABSOLUTE_SEGMENTS, absolute_to_relative, anatomical_to_relative, find_limit_violation
 from .splines import INTERPOLATIONS, MIN_QUINTIC_KNOTS, MIN_SPLINE_KNOTS
 from .trajectory import JointMotion
@@ -319,7 +319,7 @@ class KinematicsFile:
             raise InputError(f"time must increase strictly; {kind} time {float(t[i])!r} s "
                              f"after {float(t[i - 1])!r} s", source=src, field="time_s", row=i + 1,
                              value=float(t[i]))
-        check_record_span(t, src)
+        check_time_unit(t, src)
         if self.metadata.sampling == "knots" and t.size < MIN_SPLINE_KNOTS:
             raise InputError(f"has {t.size} knot(s); a cubic spline needs at least "
                              f"{MIN_SPLINE_KNOTS}", source=src, field="time_s")

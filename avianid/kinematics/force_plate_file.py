@@ -53,7 +53,7 @@ import numpy as np
 
 from ..errors import InputError
 from ._tables import TIME_ALIASES, _norm, _parse_table, _read_lines, _read_metadata
-from ._validate import check_record_span
+from ._validate import check_time_unit
 from .mot import read_mot
 
 CSV_COLUMNS = ("time_s", "fx_n", "fy_n", "cop_x_m", "mz_n_m")
@@ -109,7 +109,7 @@ class ForcePlateRecord:
             raise InputError(f"time must increase strictly; {kind} time {float(t[i])!r} s after "
                              f"{float(t[i - 1])!r} s", source=self.source, field="time_s",
                              row=i + 1, value=float(t[i]))
-        check_record_span(t, self.source)
+        check_time_unit(t, self.source)
         t.setflags(write=False)
         f.setflags(write=False)
         object.__setattr__(self, "t", t)

@@ -181,7 +181,7 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         t = data[:, frame_col]
         steps = np.diff(t)
         if fps is not None and steps.size and np.all(steps > 0):
-            rate = 1.0 / float(np.median(steps))
+            rate = steps.size / float(t[-1] - t[0])  # the mean: rounded times alternate steps
             if abs(rate / fps - 1.0) > 0.01:  # a frame rate the times contradict
                 raise InputError(f"the file's time column ('{labels[frame_col]}') is sampled at "
                                  f"{rate:.4g} Hz but the frame rate given is {fps:g} Hz; the "
