@@ -23,16 +23,13 @@ from collections import OrderedDict
 import numpy as np
 
 from ..model.bird import BirdModel
-from .inputs import SUPPORT_TOLERANCE_M, check_com_above_support, check_motion
+from .inputs import SUPPORT_FRAMES, SUPPORT_TOLERANCE_M, check_com_above_support, check_motion
 
 COM_CHECK_SAMPLES = 200
 """Samples of the CoM check where the geometry check was remembered."""
 
 MEMORY_ENTRIES = 256
 """Most (geometry, motion, sample count) passes kept (the least recently used go first)."""
-
-SUPPORT_FRAMES = ("perch_contact", "rear_toe", "front_toe")
-"""The frames :func:`avianid.jobs.inputs.check_motion` takes as the support."""
 
 # joint types whose motion is fixed by the type; the unaligned ones add their axis, a
 # composite its parts (any other type is not keyed: its motions are always checked)

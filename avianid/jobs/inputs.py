@@ -249,7 +249,6 @@ def check_motion(bird: BirdModel, traj, source: str) -> None:
     puts the knee, hip or intertarsal joint, or the whole-body CoM, below the support (perch
     line or ground)."""
     import numpy as np
-    import pinocchio as pin
 
     from ..kinematics.angles import find_limit_violation
 
@@ -267,20 +266,10 @@ def check_motion(bird: BirdModel, traj, source: str) -> None:
             f"{np.degrees(hi):.4g}] deg), between the file's knots: the spline overshoots; "
             "add knots there or use 'sampling: dense' with --cutoff-hz", source=source,
             field=name, value=float(q[i, j]))
-    model, data = bird.model, bird.model.createData()
-    legs = [n for n in ("ankle", "knee", "hip") if model.existJointName(n)]
-    step = max(1, len(q) // 2000)
-    # the configurations as bird.configuration builds them, all at once; only the joint and
-    # support-frame placements read below are computed (the same arithmetic as a full
-    # framesForwardKinematics, a fraction of the cost in a sweep's per-case budget)
-    configurations = np.zeros((len(q), model.nq))
-    configurations[:, [bird.joint_q_index(n) for n in names]] = q
-    leg_ids = [(n, model.getJointId(n)) for n in legs]
-    support = [bird.frames[n] for n in ("perch_contact", "rear_toe", "front_toe") if n in bird.frames]
-    for i in range(0, len(q), step):
-        pin.forwardKinematics(model, data, configurations[i])
-        ground = min(float(pin.updateFramePlacement(model, data, f).translation[1]) for f in support)
-        for n, jid in leg_ids:
+    model = bird.model
+    legs = [(n, model.getJointId(n)) for n in ("ankle", "knee", "hip") if model.existJointName(n)]
+    for i, data, ground in _support_walk(bird, names, q, max(1, len(q) // 2000)):
+        for n, jid in legs:
             y = float(data.oMi[jid].translation[1])
             if y < ground - SUPPORT_TOLERANCE_M:
                 raise InputError(
@@ -288,8 +277,30 @@ def check_motion(bird: BirdModel, traj, source: str) -> None:
                     f"{traj.t[i]:.6g} s: the leg would pass through the perch or ground; check "
                     "the file's angle signs and convention", source=source, field=n,
                     value=float(traj.t[i]))
-        # the CoM of the placements forwardKinematics just computed
         _check_com_height(bird, model, data, ground, float(traj.t[i]), source)
+
+
+SUPPORT_FRAMES = ("perch_contact", "rear_toe", "front_toe")
+"""The frames :func:`check_motion` takes as the support (the lowest of those the model has)."""
+
+
+def _support_walk(bird: BirdModel, names, q, step: int):
+    """(i, data, support height [m]) at every ``step``-th row i of the joint angles ``q``
+    (columns ``names``): data hold the joint placements of forwardKinematics there (the
+    configurations as bird.configuration builds them, all at once; only the joint and
+    support-frame placements are computed: the same arithmetic as a full
+    framesForwardKinematics, a fraction of the cost in a sweep's per-case budget)."""
+    import numpy as np
+    import pinocchio as pin
+
+    model, data = bird.model, bird.model.createData()
+    configurations = np.zeros((len(q), model.nq))
+    configurations[:, [bird.joint_q_index(n) for n in names]] = q
+    support = [bird.frames[n] for n in SUPPORT_FRAMES if n in bird.frames]
+    for i in range(0, len(q), step):
+        pin.forwardKinematics(model, data, configurations[i])
+        yield i, data, min(float(pin.updateFramePlacement(model, data, f).translation[1])
+                           for f in support)
 
 
 def _check_com_height(bird, model, data, ground: float, t: float, source: str) -> None:
@@ -313,16 +324,8 @@ def check_com_above_support(bird: BirdModel, traj, source: str) -> None:
     """The CoM part of :func:`check_motion` alone, at every sample of ``traj`` (it reads the
     model's inertias, which a remembered geometry check does not)."""
     import numpy as np
-    import pinocchio as pin
 
     names = [n for n in bird.joint_names if n in traj.joint_names]
     q = np.asarray(traj.q)[:, [list(traj.joint_names).index(n) for n in names]]
-    model, data = bird.model, bird.model.createData()
-    support = [bird.frames[n] for n in ("perch_contact", "rear_toe", "front_toe") if n in bird.frames]
-    configuration = np.zeros(model.nq)
-    columns = [bird.joint_q_index(n) for n in names]
-    for i in range(len(q)):
-        configuration[columns] = q[i]
-        pin.forwardKinematics(model, data, configuration)
-        ground = min(float(pin.updateFramePlacement(model, data, f).translation[1]) for f in support)
-        _check_com_height(bird, model, data, ground, float(traj.t[i]), source)
+    for i, data, ground in _support_walk(bird, names, q, 1):
+        _check_com_height(bird, bird.model, data, ground, float(traj.t[i]), source)
