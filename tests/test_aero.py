@@ -216,7 +216,8 @@ def test_external_forces_equal_jacobian_transpose_of_strip_forces(dove, seed):
 
 @pytest.mark.parametrize("pose", [(0.0, 0.0, 0.0), (0.05, 0.02, 0.3)])
 def test_support_wrench_is_the_change_of_the_root_reaction(dove, pose):
-    """aero_support_wrench = rnea root entries with fext minus without (perch set-up)."""
+    """aero_support_wrench = rnea root entries with fext minus without (perch set-up), and
+    minus the strips' summed force and moment about the contact (the closed form)."""
     rng = np.random.default_rng(7)
     n = 4
     names = dove.joint_names
@@ -237,6 +238,8 @@ def test_support_wrench_is_the_change_of_the_root_reaction(dove, pose):
         change = (pin.rnea(dove.model, dove.data, q, v, a, fext)
                   - pin.rnea(dove.model, dove.data, q, v, a))[:3]
         np.testing.assert_allclose(delta[i], change, rtol=0, atol=1e-14)
+        F, M = aero_wrench_world(dove, q, v, p, point_world=(pose[0], pose[1], 0.0))
+        np.testing.assert_allclose(delta[i], [-F[0], -F[1], -M[2]], rtol=0, atol=1e-14)
     assert np.max(np.abs(delta)) > 1e-3
 
 

@@ -391,14 +391,14 @@ def test_perch_aerodynamics_add_the_aero_support_wrench():
 def test_perch_aerodynamics_add_the_air_loads_to_the_joint_torques():
     """The perch sweep case with aerodynamics (run_perch(aero=...), as the CLI's perch job):
     the kinematic joint torques plus the air loads' (finite, not NaN)."""
-    from avianid.dynamics import WingAeroParams, aero_joint_torques
+    from avianid.dynamics import WingAeroParams, aero_generalised_forces
     from avianid.jobs import run_perch
 
     spec = sweep.spec_from_dict({"job": "perch", "base": {"kinematics": "synthetic"},
                                  "grid": {"aerodynamics": [False, True]}})
     dry, wet = (sweep.perch_case_result(c.params) for c in spec.cases)
     assert np.all(np.isfinite(wet.reactions.joint_torques))
-    air = aero_joint_torques(dry.bird, dry.trajectory, WingAeroParams())
+    air = aero_generalised_forces(dry.bird, dry.trajectory, WingAeroParams())[:, 3:]
     assert np.max(np.abs(air)) > 1e-4
     np.testing.assert_allclose(wet.reactions.joint_torques, dry.reactions.joint_torques + air,
                                rtol=0, atol=1e-12)

@@ -11,7 +11,7 @@ from .actuation import (
 from .aero import (
     WingAeroParams,
     aero_external_forces,
-    aero_joint_torques,
+    aero_generalised_forces,
     aero_support_wrench,
     aero_wrench_world,
     aerofoil_coefficients,
@@ -33,7 +33,7 @@ from .inverse import (
 __all__ = [
     "Actuation",
     "aero_external_forces",
-    "aero_joint_torques",
+    "aero_generalised_forces",
     "aero_support_wrench",
     "aero_wrench_world",
     "aerofoil_coefficients",

@@ -78,7 +78,7 @@ __all__ = [
     "WingStrips",
     "aerofoil_coefficients",
     "aero_external_forces",
-    "aero_joint_torques",
+    "aero_generalised_forces",
     "aero_support_wrench",
     "aero_wrench_world",
     "strip_forces",
@@ -443,14 +443,14 @@ def aero_wrench_world(bird: BirdModel, q: np.ndarray, v: np.ndarray, params: Win
     return forces.sum(axis=0), _cross(r, forces).sum(axis=0)
 
 
-def aero_joint_torques(bird: BirdModel, trajectory, params: WingAeroParams, *,
-                       contact_pose=(0.0, 0.0, 0.0), source: str = "trajectory") -> np.ndarray:
-    """Change of the joint torques (n, nj) [N m] in ``bird.joint_names`` order due to wing
-    aerodynamics, in the set-up of :func:`aero_support_wrench` (root held at
-    ``contact_pose``): minus the joint rows of J^T f, i.e. RNEA with the aerodynamic
-    external forces minus RNEA without (exact: RNEA is linear in the external forces, so
-    the difference is taken at zero velocity and acceleration, with the forces of the
-    sample's own velocity)."""
+def aero_generalised_forces(bird: BirdModel, trajectory, params: WingAeroParams, *,
+                            contact_pose=(0.0, 0.0, 0.0), source: str = "trajectory") -> np.ndarray:
+    """Change (n, nv) of every generalised force of the perch set-up (ground-kind model,
+    root held at ``contact_pose``) due to wing aerodynamics: minus J^T f, i.e. RNEA with the
+    aerodynamic external forces minus RNEA without (exact: RNEA is linear in the external
+    forces, so the difference is taken at zero velocity and acceleration, with the forces of
+    each sample's own velocity).  Columns: the root's (x, y, pitch), then the joints in
+    ``bird.joint_names`` order; the root's are :func:`aero_support_wrench`."""
     if bird.kind != "ground":
         raise InputError("support reactions need the ground model (planar root); "
                          "load it with load_bird(..., 'ground')", field="kind", value=bird.kind)
@@ -463,14 +463,14 @@ def aero_joint_torques(bird: BirdModel, trajectory, params: WingAeroParams, *,
     v = np.zeros(model.nv)
     zero = np.zeros(model.nv)
     q[:3] = contact_pose
-    out = np.zeros((n, model.nv - 3))
+    out = np.zeros((n, model.nv))
     if _layout(bird, params).n_strips == 0:
         return out
     for i in range(n):
         q[3:] = qj[i]
         v[3:] = vj[i]
         fext = aero_external_forces(bird, q, v, params)
-        out[i] = (pin.rnea(model, data, q, zero, zero, fext) - pin.rnea(model, data, q, zero, zero))[3:]
+        out[i] = pin.rnea(model, data, q, zero, zero, fext) - pin.rnea(model, data, q, zero, zero)
     return out
 
 
@@ -486,29 +486,5 @@ def aero_support_wrench(bird: BirdModel, trajectory, params: WingAeroParams, *,
     RNEA is linear in the external forces: the support must supply minus the aerodynamic
     force and minus its moment about the contact (the root origin).
     """
-    if bird.kind != "ground":
-        raise InputError("support reactions need the ground model (planar root); "
-                         "load it with load_bird(..., 'ground')", field="kind", value=bird.kind)
-    cols = bird.columns_of(trajectory.joint_names, source)
-    qj = np.asarray(trajectory.q, dtype=float)[:, cols]
-    vj = np.asarray(trajectory.v, dtype=float)[:, cols]
-    n = qj.shape[0]
-    layout = _layout(bird, params)
-    contact = np.array([contact_pose[0], contact_pose[1], 0.0], dtype=float)
-    q = np.zeros(bird.model.nq)
-    v = np.zeros(bird.model.nv)
-    q[:3] = contact_pose
-    out = np.empty((n, 3))
-    if layout.n_strips == 0:
-        out[:] = 0.0
-        return out
-    for i in range(n):
-        q[3:] = qj[i]
-        v[3:] = vj[i]
-        state = _state(bird, layout, q, v)
-        forces = _forces(layout, state, params)
-        r = state[1] - contact
-        moment_z = np.sum(r[:, 0] * forces[:, 1] - r[:, 1] * forces[:, 0])
-        total = forces.sum(axis=0)
-        out[i] = (-total[0], -total[1], -moment_z)
-    return out
+    return aero_generalised_forces(bird, trajectory, params, contact_pose=contact_pose,
+                                   source=source)[:, :3]

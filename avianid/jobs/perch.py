@@ -123,13 +123,12 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None,
     """
     reactions = support_reactions(bird, trajectory, toe_off_time_s=toe_off_time_s)
     if aero is not None:
-        from ..dynamics.aero import aero_joint_torques, aero_support_wrench
+        from ..dynamics.aero import aero_generalised_forces
 
-        d = aero_support_wrench(bird, trajectory, aero)
+        d = aero_generalised_forces(bird, trajectory, aero)  # root (the support), then joints
         reactions = replace(reactions, force_world=reactions.force_world + d[:, :2],
                             moment_contact=reactions.moment_contact + d[:, 2],
-                            joint_torques=reactions.joint_torques
-                            + aero_joint_torques(bird, trajectory, aero))
+                            joint_torques=reactions.joint_torques + d[:, 3:])
     windows = perch_windows(reactions)
     return PerchResult(bird=bird, trajectory=trajectory, reactions=reactions, windows=windows,
                        summary=summarise(reactions, windows,
