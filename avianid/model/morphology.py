@@ -340,15 +340,35 @@ def load_species(name_or_path: str | Path, species_dir: Path = SPECIES_DIR, *,
     return morphology_from_toml(p, allow_implausible=allow_implausible)
 
 
+def read_species_toml(path: Path) -> dict:
+    """The parsed species TOML at ``path`` (MorphologyError naming it where it is not TOML)."""
+    try:
+        return tomllib.loads(read_text(path, what="species TOML"))
+    except tomllib.TOMLDecodeError as err:
+        raise MorphologyError(f"not valid TOML: {err}", source=str(path)) from err
+
+
+def species_names(doc: dict, path: Path) -> dict[str, str]:
+    """``name`` (default: the file's stem), ``common_name`` and ``scientific_name`` of a
+    parsed species TOML's ``[species]`` table; MorphologyError where the table is not one or
+    a name is not a string."""
+    meta = doc.get("species", {})
+    if not isinstance(meta, dict):
+        raise MorphologyError("must be a table [species]", source=str(path), field="species")
+    names = {}
+    for key, default in (("name", path.stem), ("common_name", ""), ("scientific_name", "")):
+        names[key] = meta.get(key, default)
+        if not isinstance(names[key], str):
+            raise MorphologyError(f"must be a string (in quotes), got {names[key]!r}",
+                                  source=str(path), field=f"species.{key}", value=names[key])
+    return names
+
+
 def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -> Morphology:
     """Parse and validate one species file (``allow_implausible``: as the TOML key)."""
     path = Path(path)
     src = str(path)
-    try:
-        doc = tomllib.loads(read_text(path, what="species TOML"))
-    except tomllib.TOMLDecodeError as err:
-        raise MorphologyError(f"not valid TOML: {err}", source=src) from err
-
+    doc = read_species_toml(path)
     _refuse_unknown_keys(doc, src)
     values: dict[tuple[str, str], float] = {}
     sources: dict[str, str] = {}
@@ -386,14 +406,9 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
         values[(section, key)] = value
         sources[fld] = source
 
+    names = species_names(doc, path)
     meta = doc.get("species", {})
-    if not isinstance(meta, dict):
-        raise MorphologyError("must be a table [species]", source=src, field="species")
-    for key in ("name", "common_name", "scientific_name"):
-        if key in meta and not isinstance(meta[key], str):
-            raise MorphologyError(f"must be a string (in quotes), got {meta[key]!r}", source=src,
-                                  field=f"species.{key}", value=meta[key])
-    name = meta.get("name", path.stem)
+    name = names["name"]
     check_species_name(name, src)
     allow = doc.get("allow_implausible", meta.get("allow_implausible", False))
     if not isinstance(allow, bool):
@@ -408,7 +423,7 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
                               "--allow-implausible)", source=src, field="mass.total", value=m)
     v = lambda s, k: values[(s, k)]  # noqa: E731
     try:
-        return _morphology(name, meta, m, v, sources, src, allow or allow_implausible, values)
+        return _morphology(names, m, v, sources, src, allow or allow_implausible, values)
     except OverflowError:
         raise MorphologyError("a mass-scaling law overflows (mass^exponent is too large); "
                               "check mass.total and the wing/body exponents", source=src,
@@ -450,10 +465,10 @@ def _refuse_unknown_keys(doc: dict, src: str) -> None:
                                " (put remarks in its source or in a # comment)")
 
 
-def _morphology(name, meta, m, v, sources, src, allow, values) -> Morphology:
+def _morphology(names, m, v, sources, src, allow, values) -> Morphology:
     return Morphology(
-        name=name,
-        scientific_name=str(meta.get("scientific_name", "")),
+        name=names["name"],
+        scientific_name=names["scientific_name"],
         mass_kg=m,
         femur_m=v("leg", "femur"),
         tibiotarsus_m=v("leg", "tibiotarsus"),
@@ -474,6 +489,6 @@ def _morphology(name, meta, m, v, sources, src, allow, values) -> Morphology:
         sources=sources,
         path=src,
         allow_implausible=allow,
-        common_name=str(meta.get("common_name", "")),
+        common_name=names["common_name"],
         toml_values={f"{s}.{k}": x for (s, k), x in values.items()},
     )

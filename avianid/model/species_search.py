@@ -23,14 +23,14 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._files import read_text
 from .._paths import SPECIES_DIR
 from ..errors import InputError, MorphologyError
+from .morphology import read_species_toml, species_names
 
 if sys.version_info >= (3, 11):
-    import tomllib
+    pass
 else:  # pragma: no cover
-    import tomli as tomllib
+    pass
 
 SPECIES_PATH_ENV = "AVIANID_SPECIES_PATH"
 """Environment variable: more species directories, separated by ``os.pathsep``."""
@@ -95,20 +95,7 @@ def species_dirs(extra: Iterable[str | Path] = ()) -> tuple[Path, ...]:
 
 
 def _entry(path: Path) -> SpeciesEntry:
-    try:
-        doc = tomllib.loads(read_text(path, what="species TOML"))
-    except tomllib.TOMLDecodeError as err:
-        raise MorphologyError(f"not valid TOML: {err}", source=str(path)) from err
-    meta = doc.get("species", {})
-    if not isinstance(meta, dict):
-        raise MorphologyError("must be a table [species]", source=str(path), field="species")
-    names = {}
-    for key, default in (("name", path.stem), ("common_name", ""), ("scientific_name", "")):
-        names[key] = meta.get(key, default)
-        if not isinstance(names[key], str):
-            raise MorphologyError(f"must be a string (in quotes), got {names[key]!r}",
-                                  source=str(path), field=f"species.{key}", value=names[key])
-    return SpeciesEntry(path=path, **names)
+    return SpeciesEntry(path=path, **species_names(read_species_toml(path), path))
 
 
 def _scan(dirs: Iterable[str | Path]) -> tuple[tuple[SpeciesEntry, ...], tuple[MorphologyError, ...]]:
