@@ -30,6 +30,8 @@ class InputError(AvianidError, ValueError):
             where.append(f"row {row}")
         prefix = (": ".join([", ".join(where)]) + ": ") if where else ""
         super().__init__(prefix + message)
+        self.message = message
+        """The message without the file, field and row it is prefixed with."""
         self.source = source
         self.field = field
         self.row = row

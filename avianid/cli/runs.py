@@ -34,9 +34,7 @@ def named_for_the_cli(err):
         option = _OPTION_OF_FIELD_WITHOUT_FILE.get(err.field)
     if option is None:
         return err
-    prefix = str(InputError("", source=err.source, field=err.field, row=err.row))
-    message = str(err)[len(prefix):] if str(err).startswith(prefix) else str(err)
-    return type(err)(message, source=err.source, field=option, row=err.row, value=err.value)
+    return type(err)(err.message, source=err.source, field=option, row=err.row, value=err.value)
 
 
 def _model_options(args):

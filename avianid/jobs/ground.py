@@ -391,8 +391,7 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
         if trial is None or err.source is not None or err.field != "initial posture":
             raise
         # the start posture is the file's: name it
-        prefix = str(InputError("", field=err.field))
-        raise InputError(str(err)[len(prefix):], source=str(trial.path), field=err.field,
+        raise InputError(err.message, source=str(trial.path), field=err.field,
                          value=err.value) from err
     act = extra.get("actuation")
     toe_off = trial.toe_off_time_s if trial is not None else None

@@ -290,8 +290,7 @@ class Morphology:
         except TypeError as err:
             raise MorphologyError(f"invalid morphology record ({err})", source=source) from err
         except MorphologyError as err:  # name the record, not the TOML it once came from
-            prefix = str(MorphologyError("", source=err.source, field=err.field))
-            raise MorphologyError(str(err)[len(prefix):], source=source, field=err.field,
+            raise MorphologyError(err.message, source=source, field=err.field,
                                   value=err.value) from err
 
 

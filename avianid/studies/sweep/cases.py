@@ -151,8 +151,7 @@ def ground_case_result(params: Mapping[str, Any]):
     except InputError as err:
         if err.field not in _SPEC_KEY_OF_FIELD:
             raise
-        prefix = str(InputError("", source=err.source, field=err.field, row=err.row))
-        raise InputError(str(err)[len(prefix):], source=err.source,
+        raise InputError(err.message, source=err.source,
                          field=_SPEC_KEY_OF_FIELD[err.field], row=err.row,
                          value=err.value) from err
     return job.result.simulation
