@@ -483,3 +483,29 @@ def test_stack_combines_motions_on_the_common_range():
         JointMotion.stack([leg, leg])
     with pytest.raises(InputError, match="overlap"):
         JointMotion.stack([leg, JointMotion.analytic(lin, ("left_elbow",), 0.4, 0.5)])
+
+
+def test_time_order_errors_read_alike_in_every_reader(tmp_path):
+    """Splines, kinematics files and force-plate records check time order with one function:
+    the same message, with plain numbers (numpy 2's repr would print np.float64(...))."""
+    from avianid.kinematics import read_kinematics
+    from avianid.kinematics.force_plate_file import read_force_plate
+
+    expected = "time must increase strictly; duplicate time 0.02 s after 0.02 s"
+    t = np.array([0.0, 0.01, 0.02, 0.02, 0.04, 0.05])
+    with pytest.raises(InputError) as spline:
+        JointMotion.cubic_spline(t, np.zeros((6, 1)), ("knee",), source="x.csv")
+    kin = tmp_path / "k.csv"
+    kin.write_text("# species: Numida meleagris\n# convention: anatomical\n# angle_unit: deg\n"
+                   "# provenance: reconstructed\n# source: test\ntime_s,toe,ankle,knee,hip\n"
+                   + "".join(f"{x},70,95,95,72\n" for x in t), encoding="utf-8")
+    with pytest.raises(InputError) as kfile:
+        read_kinematics(kin)
+    plate = tmp_path / "p.csv"
+    plate.write_text("time_s,fx_n,fy_n\n" + "".join(f"{x},1,2\n" for x in t), encoding="utf-8")
+    with pytest.raises(InputError) as pfile:
+        read_force_plate(plate)
+    for err in (spline, kfile, pfile):
+        assert err.value.message == expected, err.value
+        assert err.value.row == 4
+    assert (kfile.value.field, pfile.value.field) == ("time_s", "time_s")

@@ -312,8 +312,7 @@ def _named_for_the_options(fn, *a, **kw):
     except InputError as err:
         if err.field not in FIELD_OF:
             raise
-        message = str(err).split(": ", 1)[-1]
-        raise InputError(message, field=FIELD_OF[err.field], value=err.value) from err
+        raise InputError(err.message, field=FIELD_OF[err.field], value=err.value) from err
 
 
 def _has_wings(bird: BirdModel) -> bool:

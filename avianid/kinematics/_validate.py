@@ -48,7 +48,8 @@ def _check_time(t: np.ndarray, source: str | None = None, field_name: str = "t")
             i = int(bad[0]) + 1
             kind = "duplicate" if dt[bad[0]] == 0 else "decreasing"
             raise InputError(
-                f"time must increase strictly; {kind} time {t[i]!r} s after {t[i - 1]!r} s",
+                f"time must increase strictly; {kind} time {float(t[i])!r} s after "
+                f"{float(t[i - 1])!r} s",
                 source=source, field=field_name, row=i + 1, value=float(t[i]))
 
 

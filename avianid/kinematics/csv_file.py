@@ -135,7 +135,7 @@ from ._tables import (
     _read_lines,
     _read_metadata,
 )
-from ._validate import _check_finite, check_time_unit
+from ._validate import _check_finite, _check_time, check_time_unit
 from .angles import ABSOLUTE_SEGMENTS, absolute_to_relative, anatomical_to_relative, find_limit_violation
 from .splines import INTERPOLATIONS, MIN_QUINTIC_KNOTS, MIN_SPLINE_KNOTS
 from .trajectory import JointMotion
@@ -312,13 +312,7 @@ class KinematicsFile:
                              f"{list(labels)}", source=src, field=missing[0])
         _check_finite(((t[:, None], ("time_s",)), (values, labels)), "value is NaN or inf; "
                       "nothing is dropped or filled, so fix or remove the row", src)
-        dt = np.diff(t)
-        if np.any(dt <= 0):
-            i = int(np.flatnonzero(dt <= 0)[0]) + 1
-            kind = "duplicate" if dt[i - 1] == 0 else "decreasing"
-            raise InputError(f"time must increase strictly; {kind} time {float(t[i])!r} s "
-                             f"after {float(t[i - 1])!r} s", source=src, field="time_s", row=i + 1,
-                             value=float(t[i]))
+        _check_time(t, src, "time_s")
         check_time_unit(t, src)
         if self.metadata.sampling == "knots" and t.size < MIN_SPLINE_KNOTS:
             raise InputError(f"has {t.size} knot(s); a cubic spline needs at least "

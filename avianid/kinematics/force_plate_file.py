@@ -53,7 +53,7 @@ import numpy as np
 
 from ..errors import InputError
 from ._tables import TIME_ALIASES, _norm, _parse_table, _read_lines, _read_metadata
-from ._validate import check_time_unit
+from ._validate import _check_time, check_time_unit
 from .mot import read_mot
 
 CSV_COLUMNS = ("time_s", "fx_n", "fy_n", "cop_x_m", "mz_n_m")
@@ -102,13 +102,7 @@ class ForcePlateRecord:
                 raise InputError("value is NaN or inf; nothing is dropped or filled, so fix or "
                                  "remove the row", source=self.source, field=name,
                                  row=int(bad[0]) + 1, value=float(v[bad[0]]))
-        dt = np.diff(t)
-        if np.any(dt <= 0):
-            i = int(np.flatnonzero(dt <= 0)[0]) + 1
-            kind = "duplicate" if dt[i - 1] == 0 else "decreasing"
-            raise InputError(f"time must increase strictly; {kind} time {float(t[i])!r} s after "
-                             f"{float(t[i - 1])!r} s", source=self.source, field="time_s",
-                             row=i + 1, value=float(t[i]))
+        _check_time(t, self.source, "time_s")
         check_time_unit(t, self.source)
         t.setflags(write=False)
         f.setflags(write=False)

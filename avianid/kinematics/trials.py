@@ -140,7 +140,7 @@ def _wing_params(extras: dict[str, str], source: str):
     try:
         return WingKinematicsParams(**kw)
     except InputError as err:
-        raise InputError(str(err).split(": ", 1)[-1], source=source,
+        raise InputError(err.message, source=source,
                          field=f"x_wing_{err.field}", value=err.value) from err
 
 
