@@ -83,8 +83,9 @@ def _add_export_opensim(sub) -> None:
                    help="species name (among the bundled ones, --species-dir and "
                    "AVIANID_SPECIES_PATH) or species TOML: the model only")
     s.add_argument("--out", required=True, help="output directory (replaced whole)")
-    s.add_argument("--step", type=number(1e-6, 0.1, unit="s"), default=1e-3,
-                   help="time step of the resampled coordinates [s] (default 1e-3)")
+    s.add_argument("--step", type=number(1e-6, 0.1, unit="s"), default=None,
+                   help="time step of the exported coordinates and toe loads [s] (default: "
+                   "the result's own sampling step, nothing resampled)")
     s.add_argument("--force", action="store_true", help=FORCE_HELP)
     _model_args(s)
     s.set_defaults(func=_cmd_export_opensim)

@@ -57,7 +57,13 @@ from ..model.urdf import build_robot
 from .files import staged_output
 from .inputs import ModelOptions, job_bird
 
-DEFAULT_STEP_S = 1e-3
+DEFAULT_STEP_S = None
+"""The default ``step_s``: None, the result's own sampling step (its samples exported as they
+are, nothing resampled)."""
+LOAD_IMPULSE_WARNING = 0.01
+"""Resampled toe loads whose impulse differs from the result's by more than this fraction of
+the result's absolute impulse (per direction) make the export warn: a coarser ``--step``
+than the result's misses the short force spikes of the contact events."""
 MAX_ROWS = 1_000_000
 REEVALUATION_TOLERANCE_RAD = 1e-6
 """Largest difference between the re-read kinematics and a result's stored coordinates (9
@@ -136,7 +142,7 @@ def _spline(t_stored, q_stored, t, names) -> Trajectory:
 
 def _ground_loads(loaded, robot, t, keep, source) -> tuple[MotTable, dict[str, str]]:
     cols = loaded.columns
-    names = [k[:-len("_fx_n")] for k in cols if k.endswith("_fx_n") and k != "grf_x_n"]
+    names = _toe_names(cols)
     if not names:
         raise InputError("no toe force columns (*_fx_n)", source=source)
     body_of = {j.child: j.parent for j in robot.joints if j.type == "fixed"}
@@ -163,11 +169,41 @@ def _ground_loads(loaded, robot, t, keep, source) -> tuple[MotTable, dict[str, s
     return table, {c: body_of[c] for c in names}
 
 
-def result_motion(loaded, t_step_s: float = DEFAULT_STEP_S) -> ExportedMotion:
-    """The coordinates (and, for ground, the toe loads) of a loaded result on a uniform grid."""
+def _toe_names(cols) -> list[str]:
+    return [k[:-len("_fx_n")] for k in cols if k.endswith("_fx_n") and k != "grf_x_n"]
+
+
+def sampling_step(t: np.ndarray) -> float:
+    """A result's sampling step [s]: the median step of its distinct sample times t, to 12
+    significant digits (the times' own rounding left out)."""
+    return float(f"{float(np.median(np.diff(t))):.12g}")
+
+
+def load_impulse_change(loaded, keep, loads: MotTable) -> dict[str, float]:
+    """{"x", "y"}: the change of the summed toe loads' impulse [N s] in the export ``loads``
+    against the result's samples, as a fraction of the result's absolute impulse (the
+    integral of |F| over time, both by the trapezoidal rule)."""
+    cols = loaded.columns
+    t = np.asarray(cols["t_s"], dtype=float)[keep]
+    out = {}
+    for k in ("x", "y"):
+        stored = sum(np.asarray(cols[f"{c}_f{k}_n"], dtype=float)[keep] for c in _toe_names(cols))
+        exported = sum(loads.values[:, i] for i, label in enumerate(loads.labels)
+                       if label.endswith(f"_force_v{k}"))
+        scale = float(np.trapezoid(np.abs(stored), t))
+        change = float(np.trapezoid(exported, loads.t)) - float(np.trapezoid(stored, t))
+        out[k] = abs(change) / scale if scale > 0 else 0.0
+    return out
+
+
+def result_motion(loaded, t_step_s: float | None = DEFAULT_STEP_S) -> ExportedMotion:
+    """The coordinates (and, for ground, the toe loads) of a loaded result on a uniform grid
+    of step ``t_step_s`` [s] (None: the result's own, :func:`sampling_step`)."""
     bird = loaded.bird
     source = str(loaded.path)
     t_st, q_st, keep, names = _stored(loaded, bird, source)
+    if t_step_s is None:
+        t_step_s = sampling_step(t_st)
     t = _grid(float(t_st[0]), float(t_st[-1]), t_step_s)
     if loaded.job == "perch":
         traj = _perch_reevaluated(loaded, bird, t_st, q_st, t)
@@ -238,16 +274,23 @@ def inverse_dynamics_setup(path: Path, final_dir: Path, name: str, model_file: s
 
 def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
                    species=None, model: ModelOptions | None = None,
-                   step_s: float = DEFAULT_STEP_S, force: bool = False, species_dirs=()) -> dict:
+                   step_s: float | None = DEFAULT_STEP_S, force: bool = False,
+                   species_dirs=()) -> dict:
     """Write the OpenSim files of a species model (``species``: a name among the bundled
     species, ``species_dirs`` and ``AVIANID_SPECIES_PATH``'s, or a TOML path; with ``model``
     options) or of
     a result directory (``result_dir``; its own model) into ``out``; returns the info
-    (files, coordinates, the negligible mass and where the coordinates came from)."""
+    (files, coordinates, the negligible mass and where the coordinates came from).
+
+    step_s: the grid step [s] of the exported coordinates and loads (None: the result's own
+    sampling step, so nothing is resampled).  A ground export reports in
+    ``load_impulse_change`` how much the resampled toe loads' impulse differs from the
+    result's (fractions, x and y), and warns above :data:`LOAD_IMPULSE_WARNING`."""
     if (result_dir is None) == (species is None):
         raise InputError("give a result directory or --species (one of the two)",
                          field="--species")
-    in_range(step_s, "--step (step_s)", 1e-6, 0.1, unit="s", advice="e.g. 1e-3 s")
+    if step_s is not None:
+        in_range(step_s, "--step (step_s)", 1e-6, 0.1, unit="s", advice="e.g. 1e-3 s")
     motion, loaded, id_output = None, None, None
     if result_dir is not None:
         from .result_dir import load_result
@@ -260,6 +303,8 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
                              "result: give another --out", source=str(out), field="--out")
         loaded = load_result(result_dir)
         bird = loaded.bird
+        t_stored, _, keep, _ = _stored(loaded, bird, str(loaded.path))
+        step_s = sampling_step(t_stored) if step_s is None else step_s
         motion = result_motion(loaded, step_s)
     else:
         bird = job_bird(species, model or ModelOptions(), species_dirs=tuple(species_dirs))
@@ -296,12 +341,25 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
         info.update({"result_job": loaded.job, "step_s": step_s, "rows": int(t.size),
                      "t_start_s": float(t[0]), "t_end_s": float(t[-1]),
                      "coordinates_source": motion.source, "inverse_dynamics_output": id_output})
+        warnings = []
+        if motion.loads is not None:
+            change = load_impulse_change(loaded, keep, motion.loads)
+            info["load_impulse_change"] = change
+            worst = max(change, key=change.get)
+            if change[worst] > LOAD_IMPULSE_WARNING:
+                warnings.append(f"the resampled toe loads' {worst} impulse differs from the "
+                                f"result's by {100 * change[worst]:.1f} % of its absolute impulse "
+                                "(the contact events' force spikes fall between the samples): "
+                                "drop --step to export the result's own samples")
         if loaded.info.get("aero"):
-            info["warning"] = ("the result's blade-element wing forces are not exported: "
-                               "OpenSim's inverse dynamics leaves them out of the reactions "
-                               "and the joint torques (avianid's result has them in both)")
+            warnings.append("the result's blade-element wing forces are not exported: "
+                            "OpenSim's inverse dynamics leaves them out of the reactions "
+                            "and the joint torques (avianid's result has them in both)")
+        if warnings:
+            info["warning"] = "; ".join(warnings)
     return info
 
 
-__all__ = ["DEFAULT_STEP_S", "ExportedMotion", "export_opensim", "external_loads_xml",
+__all__ = ["DEFAULT_STEP_S", "ExportedMotion", "LOAD_IMPULSE_WARNING", "load_impulse_change",
+           "sampling_step", "export_opensim", "external_loads_xml",
            "inverse_dynamics_setup", "result_motion"]
