@@ -496,6 +496,10 @@ def test_jump_takes_off_and_reports_a_complete_summary(jump_runs):
     assert s.peak_vertical_force_over_weight >= np.max(r.grf[:, 1]) / (r.total_mass_kg * G)
     # slip, recomputed from the contact positions: under 1 % of the toe length (paper)
     assert 0 < s.max_slip_over_toe_length < 0.01
+    # the "toe length" it is over: the rear-to-front toe distance at the start
+    p0 = r.contact_position[0]
+    assert s.toe_span_m == pytest.approx(float(np.linalg.norm(p0[1] - p0[0])), rel=1e-9)
+    assert d["toe_span_m"] == s.toe_span_m
 
 
 def test_halving_the_step_changes_take_off_and_grf_little(jump_runs):
@@ -773,3 +777,6 @@ def test_impact_peak_is_located_at_the_touch_down(block_model, integrator):
         assert s.peak_vertical_force_over_weight == pytest.approx(expected, rel=1e-6)
     else:
         assert s.peak_vertical_force_over_weight == pytest.approx(expected, rel=1e-3)
+        # the step that gave it: the first RK4 node after the touch-down (dt 2e-5 s)
+        assert s.peak_vertical_force_located == "integration step"
+        assert touch_down.time_s < s.peak_vertical_force_time_s <= touch_down.time_s + 2e-5

@@ -115,7 +115,8 @@ def format_ground(info: dict) -> str:
     stutters = ", ".join(f"{x:.4f}" for x in info["stutter_times_s"])
     add(f"  stutter: {('yes, at ' + stutters + ' s') if info['stutter'] else 'no'}")
     add(f"  peak vertical force {info['peak_vertical_force_over_weight']:.2f} body weights; "
-        f"max slip {100 * info['max_slip_over_toe_length']:.2f} % of the toe length")
+        f"max slip {100 * info['max_slip_over_toe_length']:.2f} % of the toe length"
+        + (f" (rear to front toe, {1e3 * info['toe_span_m']:.1f} mm)" if info.get("toe_span_m") else ""))
     if info.get("friction") is not None:
         mu = f", mu {info['mu']:g}" if info.get("mu") is not None else ""
         where = info.get("peak_vertical_force_located")

@@ -193,7 +193,7 @@ def rk4_unrolled(run: _CentroidalRun, t0: float, t1: float, s0: tuple) -> None:
         aux = []
         k1 = f(x, y, th, vx, vy, w, pa, ga, aux)
         check(t, aux)
-        track(aux)
+        track(aux, t)
         prev_mask, pen_prev = watch_fixed_step(run, t, h, prev_s, (x, y, th, vx, vy, w), aux, aux_prev,
                                                prev_mask, pen_prev, j)
         aux_prev = aux

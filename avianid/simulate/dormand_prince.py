@@ -112,7 +112,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
     k1, g1, aux1 = evaluate_at(t, s)
     bd["initial"] += 1
     mon.check_contacts(t, aux1)
-    mon.track_peak(aux1)
+    mon.track_peak(aux1, t)
     mode = contact_mode(aux1)
     loaded = loaded_mask(aux1)
     max_step, max_steps = st.max_step_s, st.max_steps
@@ -132,7 +132,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             loaded = new_loaded
         record_surface(run, t_event, s_x, aux_x)
         mon.check_contacts(t_x, aux_x)
-        mon.track_peak(aux_x)
+        mon.track_peak(aux_x, t_x)
 
     attempts = 0
     while t < t1:
@@ -330,6 +330,7 @@ def dp5(run, t0: float, t1: float, s0: tuple) -> None:
             fy += entry[4]
         if fy > mon.peak_fy:
             mon.peak_fy = fy
+            mon.peak_fy_time = t_end
         run.check_energy(t_end, s_new, P[4])
         t_a, s_a = t, s
         t, s, k1, g1, aux1 = t_end, s_new, K7, GEO[4], aux7

@@ -88,7 +88,7 @@ def rk4(run: FixedStepRun, t0: float, t1: float, s0: np.ndarray) -> None:
         aux = []
         k1 = f(s, nodes[j], aux)
         mon.check_contacts(t, aux)
-        mon.track_peak(aux)
+        mon.track_peak(aux, t)
         prev_mask, pen_prev = watch_fixed_step(run, t, h, prev_s, s, aux, aux_prev, prev_mask, pen_prev, j)
         aux_prev = aux
         if n % dec == 0 or n == n_steps:

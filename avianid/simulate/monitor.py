@@ -39,6 +39,7 @@ class RunMonitor:
         self.out_s: list = []  # states: tuples (centroidal engine) or arrays (multibody)
         self.log = TransitionLog()
         self.peak_fy = 0.0  # largest net vertical ground force seen at a step [N]
+        self.peak_fy_time = None  # when [s]
 
     def fail_nonfinite(self, t: float):
         raise SimulationError(
@@ -71,12 +72,15 @@ class RunMonitor:
                 time=t,
             )
 
-    def track_peak(self, aux) -> None:
+    def track_peak(self, aux, t: float) -> None:
+        """Keep the largest net vertical ground force of the contact entries ``aux`` at time
+        t [s] (peak_fy, peak_fy_time)."""
         fy = 0.0
         for entry in aux:
             fy += entry[4]
         if fy > self.peak_fy:
             self.peak_fy = fy
+            self.peak_fy_time = t
 
     def emit_outputs_linear(self, ta, sa, tb, sb, grid, i) -> int:
         """Output samples grid[i:] up to tb on the linear interpolant from (ta, sa) to

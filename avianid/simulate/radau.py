@@ -161,7 +161,7 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
     bd["contact_checks"] += 1
     f, aux = with_aux(t, s)
     mon.check_contacts(t, aux)
-    mon.track_peak(aux)
+    mon.track_peak(aux, t)
     mode, loaded = contact_mode(aux), loaded_mask(aux)
     h0 = min(st.max_step_s, 1e-4, t1 - t0)
     steps = 0
@@ -228,7 +228,7 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
             if restart:
                 record_surface(run, tb, sb, auxb)
             mon.check_contacts(tb, auxb)
-            mon.track_peak(auxb)
+            mon.track_peak(auxb, tb)
             run.check_state(tb, sb)
             if restart:
                 # contact chatter would restart forever without advancing

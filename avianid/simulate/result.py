@@ -36,12 +36,14 @@ class SimulationSummary:
     weight, and at the contact events (just after each change of the loaded set, where
     a touching-down toe's damper makes the force jump); peak_vertical_force_located says
     which gave the peak ("contact event", "integration step" or "output sample") and
-    peak_vertical_force_time_s when (None for an integration step).
+    peak_vertical_force_time_s when.
     peak_horizontal_force_over_weight: largest |net horizontal ground force| / weight over
     the output samples and the contact events (located and timed likewise).
     max_slip_over_toe_length: largest tangential displacement of a toe during one
-    loaded episode (sampled at the output step) / toe length; max_slip_per_toe_over_toe_length
-    the same per contact frame.
+    loaded episode (sampled at the output step) / toe length, where the "toe length" (the
+    paper's) is toe_span_m, the distance from the rear to the front toe at the start (the
+    foot's span, not one toe's); max_slip_per_toe_over_toe_length the same per contact
+    frame (each over that one span: times toe_span_m for metres).
 
     Free flight (flight_*): the first instant from which no toe is below the surface to
     the end of the run, so that no contact law acts any more (located as an event, like the
@@ -90,6 +92,7 @@ class SimulationSummary:
     peak_horizontal_force_located: str | None = None
     peak_horizontal_force_time_s: float | None = None
     max_slip_per_toe_over_toe_length: dict | None = None
+    toe_span_m: float | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready dict (None for absent values, lists for tuples)."""
@@ -119,6 +122,7 @@ class SimulationSummary:
             "peak_horizontal_force_time_s",
             "max_slip_over_toe_length",
             "max_slip_per_toe_over_toe_length",
+            "toe_span_m",
             "dynamics_evaluations",
             "wall_time_s",
             "integrator",
@@ -290,7 +294,7 @@ def assemble_result(
     loaded0 = tuple(e[4] > 0.0 for e in aux0)
     timeline = contact_timeline(names, loaded0, log.transitions, rear, front)
     weight = mass_kg * G
-    peaks = _peaks(series, log, run.peak_fy)
+    peaks = _peaks(series, log, run.peak_fy, run.peak_fy_time)
     slips = _max_slip(run, t_out, series, loaded0, tuple(e[0] for e in aux0))
     t_to = timeline.take_off_time_s
     to = dict(speed=None, angle=None, pitch=None, rate=None)
@@ -324,6 +328,7 @@ def assemble_result(
         peak_horizontal_force_time_s=peaks["fx"][2],
         max_slip_over_toe_length=max(slips) / run.toe_length,
         max_slip_per_toe_over_toe_length={n: x / run.toe_length for n, x in zip(names, slips, strict=True)},
+        toe_span_m=float(run.toe_length),
         dynamics_evaluations=int(run.evaluations),
         wall_time_s=_time.perf_counter() - wall0,
         integrator=run.settings.integrator,
@@ -375,9 +380,10 @@ def _flight_start(log, below_at_end: bool, t_to: float, s_to):
     return t_to, s_to
 
 
-def _peaks(series, log, peak_fy_steps: float) -> dict:
+def _peaks(series, log, peak_fy_steps: float, peak_fy_step_time: float | None) -> dict:
     """Largest net vertical and |horizontal| ground force [N] with where each was found
-    and when: {"fy": (value, located, time or None), "fx": (...)}."""
+    and when [s]: {"fy": (value, located, time), "fx": (...)} (peak_fy_steps at
+    peak_fy_step_time: the integration steps' largest)."""
     t = series["t"]
     grf = series["grf"]
     out = {}
@@ -391,7 +397,7 @@ def _peaks(series, log, peak_fy_steps: float) -> dict:
             if f > best[0]:
                 best = (float(f), "contact event", float(tr.time_s))
         if step_value > best[0]:
-            best = (float(step_value), "integration step", None)
+            best = (float(step_value), "integration step", peak_fy_step_time)
         out[key] = best
     return out
 

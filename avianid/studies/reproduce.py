@@ -293,7 +293,7 @@ def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
         i_pk = int(np.argmax(np.where(k, fy, -np.inf)))
         pk, t_pk = float(fy[i_pk]), float(tf[i_pk])
         t_exact = S["firm"].peak_vertical_force_time_s
-        if t_exact is not None and t_exact > after[0]:  # the peak located at its contact event
+        if t_exact is not None and t_exact > after[0]:  # the peak at its event or step
             pk, t_pk = S["firm"].peak_vertical_force_over_weight, t_exact
         i_st = int(np.argmin(np.abs(tf - after[0])))
         ay_st = float(ay[i_st] / G)
