@@ -45,12 +45,15 @@ def path_exists(path: str | Path) -> bool:
         return False
 
 
-def check_output(path: str | Path, option: str, *, directory: bool, inputs=()) -> Path:
+def check_output(path: str | Path, option: str, *, directory: bool, inputs=(),
+                 read_whole=()) -> Path:
     """Refuse, before any work, an output path that cannot be written: under a regular
     file, a directory given for a file (or a file for a directory), or in a missing or
     read-only folder (a file's folder must exist; a directory's parents are created); or
     one that would destroy an input (``inputs``: the paths the command reads): the same
-    file, or for a directory (replaced whole) one holding an input."""
+    file, or for a directory (replaced whole) one holding an input; or an existing path
+    inside one of the directories ``read_whole`` (every file of which is an input: a
+    result directory)."""
     p = Path(path)
     source = str(path)
     out = os.path.realpath(p)
@@ -62,6 +65,13 @@ def check_output(path: str | Path, option: str, *, directory: bool, inputs=()) -
             what = "is the input" if inp == out else f"holds the input {given}"
             raise InputError(f"{what}: writing there would destroy it; choose another path",
                              source=source, field=option)
+    for given in read_whole:
+        if given is None or not path_exists(Path(given)) or not path_exists(p):
+            continue
+        if Path(out).is_relative_to(os.path.realpath(given)):
+            # an existing file (or folder) of a directory read whole, e.g. a result's table
+            raise InputError(f"is part of the input {given}: writing there would destroy it; "
+                             "choose another path", source=source, field=option)
     if path_exists(p):
         if directory and not p.is_dir():
             raise InputError("exists and is not a directory; give a directory path",

@@ -91,6 +91,8 @@ CASES = [
      ["kinematics", "k.csv", "--to-mot", "k.csv"], "is the input"),
     ("ground-out-holds-the-input", {"d/": None, "d/k.csv": kinematics_csv(good_rows())},
      ["ground", "d/k.csv", "--out", "d", "--force"], "holds the input"),
+    ("replay-html-over-the-results-table", {"r/": None, "r/timeseries.csv": "t_s\n0\n"},
+     ["replay", "r", "--html", "r/timeseries.csv"], "part of the input"),
     ("landmarks-out-is-the-input", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n"},
      ["landmarks", "l.csv", "--out", "l.csv"], "is the input"),
     ("kinematics-time-in-ms", {"k.csv": kinematics_csv([(1000 * r[0], *r[1:]) for r in good_rows()],
@@ -361,6 +363,8 @@ def test_outputs_that_destroy_no_input_are_taken(tmp_path, monkeypatch, capsys):
                  ["perch", "--no-wings", "--json", "--species", "diamond_dove", "--out", "diamond_dove"]):
         assert main(argv) == 0
         assert main(argv) == 0, capsys.readouterr().err
+    # a new file inside a result directory adds to it (an existing one is refused above)
+    assert main(["replay", "perch", "--html", "perch/replay.html"]) == 0, capsys.readouterr().err
     (tmp_path / "res").mkdir()
     spec = tmp_path / "res" / "stiffness.toml"
     spec.write_text((SWEEPS_DIR / "stiffness.toml").read_text(encoding="utf-8"), encoding="utf-8")

@@ -64,7 +64,9 @@ def output(args, option: str, *, directory: bool, replaced_whole: bool = True) -
     value = getattr(args, name, None)
     if value:
         inputs = [] if directory and not replaced_whole else input_paths(args)
-        check_output(value, option, directory=directory, inputs=inputs)
+        whole = getattr(args, "result_dir", None)  # one result directory, or several (replay)
+        check_output(value, option, directory=directory, inputs=inputs,
+                     read_whole=whole if isinstance(whole, list) else [whole])
 
 
 INPUT_ARGUMENTS = ("file", "kinematics", "spec", "force_plate", "result_dir", "species",
