@@ -8,9 +8,12 @@ the file and saying what to do, instead of a traceback or a hang.
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 import stat
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 from .errors import InputError
@@ -35,6 +38,32 @@ def _os_error(err: OSError, source: str, what: str) -> InputError:
     if err.errno == errno.ENAMETOOLONG:
         return InputError("the path is too long", source=source)
     return InputError(f"cannot be read ({err.strerror or err})", source=source)
+
+
+def umask() -> int:
+    """The process's file-creation mask (read without changing it for good)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+@contextlib.contextmanager
+def replaced_file(path: str | Path) -> Iterator[Path]:
+    """Write a file all or nothing: yields a temporary path beside ``path``, with the
+    permissions an ordinary new file gets (0666 minus the umask, where mkstemp's would be
+    0600: outputs are for sharing); when the block ends it replaces ``path`` in one step,
+    or on any error (KeyboardInterrupt included) it is removed and ``path`` left as it was."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.absolute().parent)
+    try:
+        os.fchmod(fd, 0o666 & ~umask())
+        os.close(fd)
+        yield Path(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
 
 
 def path_exists(path: str | Path) -> bool:

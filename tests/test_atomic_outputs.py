@@ -320,3 +320,26 @@ def test_without_an_atomic_exchange_two_renames_replace_the_directory(tmp_path, 
         (stage / "a.csv").write_text("new\n")
     assert (out / "a.csv").read_text() == "new\n" and read_marker(out) is not None
     assert debris(tmp_path, "r") == []
+
+
+def test_a_replaced_file_is_all_or_nothing_and_shared_like_a_new_file(tmp_path):
+    """replaced_file (every single-file output: landmarks --out, export-mjcf, HTML replays,
+    sweep tables): the mode of an ordinary new file under the umask, the old file kept
+    whole when the writing fails, no temporary file left either way."""
+    from avianid._files import replaced_file
+
+    target = tmp_path / "out.txt"
+    target.write_text("old", encoding="utf-8")
+    old_mask = os.umask(0o027)
+    try:
+        with pytest.raises(RuntimeError), replaced_file(target) as tmp:
+            tmp.write_text("half", encoding="utf-8")
+            raise RuntimeError("the writer failed")
+        assert target.read_text(encoding="utf-8") == "old"
+        with replaced_file(target) as tmp:
+            tmp.write_text("new", encoding="utf-8")
+    finally:
+        os.umask(old_mask)
+    assert target.read_text(encoding="utf-8") == "new"
+    assert target.stat().st_mode & 0o777 == 0o640
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.txt"]

@@ -134,6 +134,10 @@ def test_output_file_is_ready_for_perch(one_run):
         assert np.sqrt(np.mean(err**2)) < 1.0
     text = one_run["out"].read_text()
     assert "foot_absolute_angle,body_absolute_angle" in text
+    # an ordinary new file's permissions (the temporary file it is renamed from is 0600)
+    from avianid._files import umask
+
+    assert one_run["out"].stat().st_mode & 0o777 == 0o666 & ~umask()
 
 
 def test_cutoff_and_toe_off_given(tmp_path):

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .._files import replaced_file
 from ..errors import InputError
 from ..kinematics import (
     KinematicsFile,
@@ -253,15 +252,8 @@ def _metadata(path, lm, species, cutoff, residual, toe_off_time_s, toe_off, proj
 
 def _write_whole(out: str | Path, kf: KinematicsFile) -> None:
     """Write ``kf`` to ``out`` through a temporary file beside it: all or nothing."""
-    out = Path(out)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
-    os.close(fd)
-    try:
+    with replaced_file(out) as tmp:
         write_kinematics(tmp, kf)
-        os.replace(tmp, out)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 __all__ = ["LandmarkConversion", "convert_landmarks", "kinematics_summary"]

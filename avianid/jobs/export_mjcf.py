@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-import contextlib
-import os
-import tempfile
 from pathlib import Path
 
-from .._files import check_output
+from .._files import check_output, replaced_file
 from ..errors import InputError
 from ..model.mjcf import ROOT_JOINTS, mjcf_tree
 from ..model.osim import NEGLIGIBLE_MASS_KG, negligible_mass_links
@@ -27,15 +24,8 @@ def export_mjcf(out: str | Path, species, model: ModelOptions | None = None, *,
     check_output(out, "--out", directory=False)
     bird = job_bird(species, model or ModelOptions(), species_dirs=tuple(species_dirs))
     robot = build_robot(bird.morphology, bird.variant)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.absolute().parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            mjcf_tree(robot).write(fh, encoding="utf-8", xml_declaration=False)
-        os.replace(tmp, out)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    with replaced_file(out) as tmp, open(tmp, "wb") as fh:
+        mjcf_tree(robot).write(fh, encoding="utf-8", xml_declaration=False)
     return {"job": "export-mjcf", "out": str(out), "model": robot.name,
             "mass_kg": bird.total_mass_kg, "negligible_mass_kg": NEGLIGIBLE_MASS_KG,
             "negligible_mass_links": list(negligible_mass_links(bird.morphology, bird.variant)),

@@ -40,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._files import umask
 from ..errors import InputError
 
 COMPLETE_MARKER = ".avianid-complete"
@@ -49,10 +50,6 @@ RESULT_FORMAT_VERSION = 1
 _PAUSE_ENV = "AVIANID_TEST_PAUSE_AT"
 
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
 
 
 def _test_pause(point: str) -> None:
@@ -293,7 +290,7 @@ def staged_output(out_dir: str | Path, *, job: str = "output", force: bool = Fal
         stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging-{os.getpid()}-",
                                       dir=out.parent))
         try:
-            os.chmod(stage, 0o777 & ~_umask())  # mkdtemp's 0700 would become the result's
+            os.chmod(stage, 0o777 & ~umask())  # mkdtemp's 0700 would become the result's
             yield stage
             _test_pause("staged")
             files = sorted(str(p.relative_to(stage)) for p in stage.rglob("*") if p.is_file())

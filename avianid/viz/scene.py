@@ -35,12 +35,12 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .._files import replaced_file
 from ..conventions import G
 from ..errors import InputError
 from ..jobs.replay import ReplayData
@@ -505,14 +505,6 @@ def write_static_html(replay: ReplayData, path: str | os.PathLike,
     if not path.parent.is_dir():
         raise InputError("directory does not exist", source=str(path.parent), field="path")
     text = static_html(replay, style, ghosts=ghosts)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; a replay is meant to be shared
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with replaced_file(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
     return path
