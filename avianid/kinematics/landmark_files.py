@@ -27,6 +27,7 @@ from ._tables import (
     _read_lines,
     _read_metadata,
 )
+from ._validate import _check_time, check_time_unit
 from .landmarks import LANDMARK_NAMES, Landmarks
 
 __all__ = [
@@ -195,11 +196,9 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
         frames = data[:, frame_col] if frame_col is not None else np.arange(data.shape[0])
         t = frames / fps
     tlabel = labels[frame_col] if frame_col is not None else "frame"
-    dt = np.diff(t)
-    if np.any(dt <= 0):
-        i = int(np.flatnonzero(dt <= 0)[0]) + 1
-        raise InputError("frames/time must increase strictly (duplicate or out of order)",
-                         source=source, field=tlabel, row=i + 1, value=float(t[i]))
+    _check_time(t, source, tlabel)
+    if time_kind == "time":
+        check_time_unit(t, source, tlabel)
     order = [n for n in LANDMARK_NAMES if n in chosen]
     xy = np.empty((data.shape[0], len(order), 2))
     sx = -1.0 if facing == "left" else 1.0
@@ -283,8 +282,19 @@ def _plain_columns(labels: Sequence[str], source: str) -> dict[str, tuple[int, i
         if not m:
             raise InputError("landmark columns must be named <landmark>_x and <landmark>_y",
                              source=source, field=lab)
-        cols.setdefault(m.group(1), {})[m.group(2)] = i
+        _add_column(cols, m.group(1), m.group(2), i, labels, source)
     return _pair(cols, labels, source)
+
+
+def _add_column(cols: dict[str, dict[str, int]], point: str, axis: str, i: int, labels,
+                source) -> None:
+    """cols[point][axis] = i, refusing a second column for the same point and axis (it
+    would silently replace the first)."""
+    xy = cols.setdefault(point, {})
+    if axis in xy:
+        raise InputError(f"column '{labels[xy[axis]]}' and column '{labels[i]}' both give "
+                         f"{point} {axis}; remove one", source=source, field=labels[i])
+    xy[axis] = i
 
 
 def _pair(cols: dict[str, dict[str, int]], labels, source) -> dict[str, tuple[int, int]]:
@@ -309,7 +319,7 @@ def _dltdv_columns(labels: Sequence[str], camera: int, source: str):
                              field=lab)
         cameras.add(int(m.group(2)))
         if int(m.group(2)) == camera:
-            cols.setdefault(m.group(1), {})[m.group(3)] = i
+            _add_column(cols, m.group(1), m.group(3), i, labels, source)
     if not cols:
         raise InputError(f"no columns for camera {camera}; cameras: {sorted(cameras)}",
                          source=source, field="camera")
@@ -333,7 +343,8 @@ def _dlc_columns(lines, start, source):
     for i in range(1, len(parts)):
         part, coord = parts[i].strip(), _norm(coords[i])
         if coord in ("x", "y"):
-            cols.setdefault(part, {})[coord] = i
+            _add_column(cols, part, coord, i, [f"{a.strip()}_{b.strip()}" for a, b in
+                                               zip(parts, coords, strict=True)], source)
         elif coord == "likelihood":
             likelihood[part] = i
         else:
