@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .errors import InputError
 
 
@@ -23,6 +25,18 @@ def finite(value, field: str) -> float:
     if not math.isfinite(x):
         raise InputError(f"must be a finite number, got {value!r}", field=field, value=value)
     return x
+
+
+def flag(value, field: str) -> bool:
+    """``value`` as a bool, rejected unless it is one (True/False or a numpy bool): a string
+    such as "no" or "false" would otherwise count as true.
+
+    value: the flag to check.
+    field: the name the error message gives (an option or attribute name).
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise InputError(f"must be True or False, got {value!r}", field=field, value=value)
 
 
 def positive(value, field: str) -> float:

@@ -129,3 +129,20 @@ def test_point_mass_on_massless_two_link_leg_matches_hand_derivation():
         t1 = M11 * a1 + M12 * a2 - h * (2 * v1 * v2 + v2**2) + g1
         t2 = M12 * a1 + M22 * a2 + h * v1**2 + g2
         np.testing.assert_allclose(tau, [t1, t2], rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("kw, field", [
+    (dict(wings="no"), "wings"), (dict(wings=1), "wings"), (dict(massive_legs="false"), "massive_legs"),
+    (dict(slenderness="slim"), "slenderness"), (dict(cog_shift_m=float("nan")), "cog_shift_m"),
+])
+def test_model_options_of_the_wrong_type_are_refused(kw, field):
+    """A string flag would count as true ("no" built the winged model): flags must be bools,
+    numbers numbers; numpy bools are bools."""
+    from avianid.errors import InputError
+    from avianid.model.urdf import ModelVariant
+
+    with pytest.raises(InputError) as err:
+        ModelVariant(**kw)
+    assert err.value.field == field
+    assert ModelVariant(wings=np.bool_(False), massive_legs=np.bool_(True)) == ModelVariant(
+        wings=False, massive_legs=True)

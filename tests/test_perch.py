@@ -62,3 +62,29 @@ def test_aero_in_still_air_on_a_still_bird_changes_nothing_and_wind_is_balanced(
                                np.tile(-f_aero[:2], (5, 1)), rtol=1e-9, atol=1e-15)
     np.testing.assert_allclose(windy.reactions.moment_contact - base.reactions.moment_contact,
                                -m_aero[2], rtol=1e-9, atol=1e-15)
+
+
+def test_run_perch_refuses_a_toe_off_outside_the_trajectory_and_unsampled_kinematics():
+    """The library call checks what the CLI checks (sweeps and notebooks call it directly):
+    a toe-off time outside the samples' span, a time that is not a number, a Trial or
+    JointMotion where sampled kinematics are needed."""
+    from avianid.errors import InputError
+    from avianid.jobs.perch import run_perch
+    from avianid.kinematics.trials import load_trial
+    from avianid.model.bird import load_bird
+
+    bird = load_bird("diamond_dove", "ground", wings=False)
+    trial = load_trial("diamond_dove_perch", wings=False, limits=bird.joint_limits())
+    traj = trial.sample(n=200)
+    for T, words in ((165.0, "outside the kinematics' span"), (0.0, "outside"),
+                     ("0.165", None), (float("nan"), "finite")):
+        if words is None:  # a numeric string is a number: the same result as the float
+            assert run_perch(bird, traj, T).summary == run_perch(bird, traj, 0.165).summary
+            continue
+        with pytest.raises(InputError, match=words) as err:
+            run_perch(bird, traj, T)
+        assert err.value.field == "toe_off_time_s"
+    for wrong in (trial, trial.motion):
+        with pytest.raises(InputError, match="sampled kinematics") as err:
+            run_perch(bird, wrong, 0.165)
+        assert err.value.field == "trajectory"

@@ -45,6 +45,7 @@ class ModelOptions(ModelVariant):
 
     wings: bool | None = None
     allow_implausible: bool = False
+    _UNDECIDED_WINGS = True
 
     def __post_init__(self) -> None:
         if self.foot not in FOOT_MODELS:

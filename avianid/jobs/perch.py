@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import stability
-from .._checks import in_range, positive, work_bound
+from .._checks import finite, in_range, positive, work_bound
 from ..dynamics.inverse import Reactions, support_reactions
 from ..errors import InputError
 from ..model.bird import BirdModel
@@ -119,9 +119,20 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None,
     :class:`avianid.dynamics.aero.WingAeroParams`; the support then also balances the wings'
     blade-element forces (exact: RNEA is linear in external forces), and the joint
     torques those on the wings.  The CoM acceleration and T_B stay the kinematic ones; the
-    windows (and the acceleration angle) use the support force.
+    windows (and the acceleration angle) use the support force.  ``toe_off_time_s`` [s]
+    must lie in the trajectory's span (t[0], t[-1]].
     """
-    reactions = support_reactions(bird, trajectory, toe_off_time_s=toe_off_time_s)
+    missing = [a for a in ("t", "q", "v", "a", "joint_names") if not hasattr(trajectory, a)]
+    if missing:
+        raise InputError(f"must be sampled kinematics with t, q, v, a and joint_names (e.g. "
+                         f"trial.sample(n=1000) or motion.sample(t)); a "
+                         f"{type(trajectory).__name__} has no {missing[0]}", field="trajectory")
+    T = finite(toe_off_time_s, "toe_off_time_s")
+    t = np.asarray(trajectory.t, dtype=float)
+    if t.size and not t[0] < T <= t[-1] + 1e-9:
+        raise InputError(f"toe-off at {T:g} s is outside the kinematics' span ({t[0]:g} s, "
+                         f"{t[-1]:g} s]; give a time within it", field="toe_off_time_s", value=T)
+    reactions = support_reactions(bird, trajectory, toe_off_time_s=T)
     if aero is not None:
         from ..dynamics.aero import aero_generalised_forces
 

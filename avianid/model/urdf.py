@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import conventions as cv
+from .._checks import finite, flag
 from .._paths import URDF_DIR
 from ..errors import InputError, MorphologyError
 from .morphology import Morphology
@@ -81,7 +82,15 @@ class ModelVariant:
     cog_shift_m: float = 0.0
     foot: str = "rigid"
 
+    _UNDECIDED_WINGS = False  # a subclass may leave wings None (decided by the data later)
+
     def __post_init__(self):
+        if not (self.wings is None and self._UNDECIDED_WINGS):
+            object.__setattr__(self, "wings", flag(self.wings, "wings"))
+        object.__setattr__(self, "massive_legs", flag(self.massive_legs, "massive_legs"))
+        if self.slenderness is not None:
+            object.__setattr__(self, "slenderness", finite(self.slenderness, "slenderness"))
+        object.__setattr__(self, "cog_shift_m", finite(self.cog_shift_m, "cog_shift_m"))
         if self.foot not in FOOT_MODELS:
             raise InputError(f"must be one of {', '.join(FOOT_MODELS)}, got {self.foot!r}",
                              field="foot", value=self.foot)
