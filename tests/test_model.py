@@ -146,3 +146,19 @@ def test_model_options_of_the_wrong_type_are_refused(kw, field):
     assert err.value.field == field
     assert ModelVariant(wings=np.bool_(False), massive_legs=np.bool_(True)) == ModelVariant(
         wings=False, massive_legs=True)
+
+
+@pytest.mark.parametrize("species", ["guinea_fowl", "diamond_dove"])
+def test_info_gives_the_body_of_the_wingless_model_too(species):
+    """The wingless model (ground runs' default) lumps the wings into the body: its body
+    mass is the winged body's plus both wings (legs massless: the whole bird), and its
+    inertia about the body CoG exceeds the winged body's (parallel-axis terms added)."""
+    from avianid.jobs.model_info import model_info
+
+    info = model_info(species)
+    nw = load_bird(species, "ground", wings=False)
+    assert info["body_mass_kg_no_wings"] == pytest.approx(
+        info["body_mass_kg"] + 2 * info["wing_mass_kg_each"], rel=1e-12)
+    assert info["body_mass_kg_no_wings"] == pytest.approx(pin.computeTotalMass(nw.model), rel=1e-12)
+    assert all(a > b for a, b in zip(info["body_inertia_about_cog_kg_m2_no_wings"],
+                                      info["body_inertia_about_cog_kg_m2"], strict=True))

@@ -17,6 +17,8 @@ def model_info(species: str | Path | Morphology, *, species_dirs=(), allow_impla
     allow_implausible: accept a TOML's values outside the plausible ranges (as its own
         ``allow_implausible`` key does).
     Lengths are in m, masses in kg, inertias in kg m^2 (about the body CoG, body axes).
+    ``body_*``: the body link of the winged model; ``body_*_no_wings``: that of the
+    wingless model (the default of ground runs), whose body carries the wings' mass.
     """
     morph = (species if isinstance(species, Morphology) else
              load_species(species, species_dirs=tuple(species_dirs or ()),
@@ -26,6 +28,7 @@ def model_info(species: str | Path | Morphology, *, species_dirs=(), allow_impla
     perch_nw = load_bird(morph, "perch", wings=False)
     a, b = morph.body_semi_axes_m
     body = perch.model.inertias[perch.model.getJointId("hip")]
+    body_nw = perch_nw.model.inertias[perch_nw.model.getJointId("hip")]  # the wings lumped in
     return {
         "species": morph.name,
         "scientific_name": morph.scientific_name,
@@ -46,6 +49,8 @@ def model_info(species: str | Path | Morphology, *, species_dirs=(), allow_impla
         "body_semi_axes_m": [a, b],
         "body_mass_kg": body.mass,
         "body_inertia_about_cog_kg_m2": body.inertia.diagonal().tolist(),
+        "body_mass_kg_no_wings": body_nw.mass,
+        "body_inertia_about_cog_kg_m2_no_wings": body_nw.inertia.diagonal().tolist(),
         "wing_mass_kg_each": morph.wing_mass_kg,
         "wing_length_m": morph.wing_length_m,
         "wing_segment_lengths_m": list(morph.wing_segment_lengths_m),

@@ -41,6 +41,10 @@ def format_model_info(info: dict) -> str:
         f"({info['wing_mass_kg_each']:.4g} kg per wing), spheroid a={a:.4g} m, b={b:.4g} m")
     add("  body inertia about CoG (x, y, z) [kg m^2]: "
         + ", ".join(f"{v:.4g}" for v in info["body_inertia_about_cog_kg_m2"]))
+    if "body_mass_kg_no_wings" in info:
+        add(f"  without wings (their mass lumped into the body): body "
+            f"{info['body_mass_kg_no_wings']:.4g} kg, inertia about CoG "
+            + ", ".join(f"{v:.4g}" for v in info["body_inertia_about_cog_kg_m2_no_wings"]))
     seg = info["segment_lengths_m"]
     add("  leg segments [m]: " + ", ".join(f"{k} {v:.4g}" for k, v in seg.items()))
     add(f"  L_max = {info['leg_length_max_m']:.4g} m ({info['leg_length_max_definition']})")
