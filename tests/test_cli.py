@@ -152,3 +152,16 @@ def test_bench_json_has_the_speed_keys_and_consistent_figures():
     assert d["fast_take_off_speed_rel_error"] < 1e-3 and d["fast_take_off_angle_error_deg"] < 0.1
     assert set(d["dynamic"]) == {"pd_kp_1e4", "elastic_10_mgl", "articulated_foot"}
     assert abs(d["dynamic"]["pd_kp_1e4"]["take_off_speed_change"]) < 2e-3  # the paper's < 0.2 %
+
+
+def test_ctrl_c_ends_with_one_line_and_exit_130(monkeypatch, capsys):
+    """An interrupted command prints one line, no traceback, and exits 130 (128 + SIGINT)."""
+    from avianid.cli import main, model_cmds
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(model_cmds, "_cmd_info", interrupted)
+    assert main(["info", "--species", "diamond_dove"]) == 130
+    err = capsys.readouterr().err
+    assert err == "avianid: interrupted\n"

@@ -51,6 +51,10 @@ def main(argv: list[str] | None = None) -> int:
         where = f"{err.filename}: " if err.filename else ""
         print(f"avianid: error: {where}{err.strerror or err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: outputs are staged, so nothing half-written is left
+        resume = " (the cases done are kept: the same command resumes)" if args.command == "sweep" else ""
+        print(f"avianid: interrupted{resume}", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover
