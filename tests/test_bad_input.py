@@ -95,6 +95,12 @@ CASES = [
      ["replay", "r", "--html", "r/timeseries.csv"], "part of the input"),
     ("landmarks-out-is-the-input", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n"},
      ["landmarks", "l.csv", "--out", "l.csv"], "is the input"),
+    ("kinematics-one-column-in-radians", {"k.csv": (
+        "# species: Numida meleagris\n# convention: anatomical\n# angle_unit: deg\n"
+        "# provenance: measured\n# source: test\n# sampling: knots\n# toe_off_time_s: 0.1\n"
+        "time_s,toe,ankle,knee,hip\n" + "".join(f"{0.02 * i:g},{140 - i},{40 + 3 * i},{0.7 + 0.03 * i},"
+                                                f"{140 + i}\n" for i in range(8)))},
+     ["ground", "k.csv"], "'knee'"),
     ("kinematics-time-in-ms", {"k.csv": kinematics_csv([(1000 * r[0], *r[1:]) for r in good_rows()],
                                                        toe_off=100)},
      ["kinematics", "k.csv"], "milliseconds"),

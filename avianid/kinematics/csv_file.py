@@ -327,6 +327,9 @@ class KinematicsFile:
                              f"[{t[0]}, {t[-1]}] s", source=src, field="toe_off_time_s",
                              value=toff)
         _check_angle_unit(values, labels, self.metadata.angle_unit, src)
+        if self.metadata.convention == "anatomical" and self.metadata.angle_unit == "deg":
+            leg = [j for j, name in enumerate(columns) if name in LEG_JOINTS]
+            _check_included_angles(values[:, leg], [labels[j] for j in leg], src)
         t.setflags(write=False)
         values.setflags(write=False)
         object.__setattr__(self, "t", t)
@@ -457,6 +460,24 @@ def _check_angle_unit(values_rad: np.ndarray, labels: Sequence[str], unit: str,
             f"{written[i, j]:.6g} rad is beyond 2 pi, which looks like degrees in a radians "
             "file; set '# angle_unit: deg'", source=source, field=labels[j], row=i + 1,
             value=float(written[i, j]))
+
+
+def _check_included_angles(values_rad: np.ndarray, labels: Sequence[str],
+                           source: str | None) -> None:
+    """One column in radians among degrees: an included (anatomical) leg angle that never
+    leaves +-2 pi degrees is a joint folded flat for the whole take-off, which no bird
+    does; the value, as a number of radians, is an ordinary angle."""
+    written = np.degrees(values_rad)
+    for j, label in enumerate(labels):
+        column = written[:, j]
+        if column.size and np.max(np.abs(column)) <= 2 * math.pi:
+            i = int(np.argmax(np.abs(column)))
+            raise InputError(
+                f"every value lies within +-2 pi ({np.max(np.abs(column)):.4g} at most): an "
+                f"included joint angle of at most {np.max(np.abs(column)):.3g} deg is a joint "
+                f"folded flat all the take-off; this column looks like radians in a degrees "
+                f"file: convert it to degrees (x 180 / pi)", source=source, field=label,
+                row=i + 1, value=float(column[i]))
 
 
 def read_kinematics(path: str | Path, *, convention: str | None = None,
