@@ -247,7 +247,7 @@ def test_result_whose_kinematics_file_is_gone_is_exported_from_its_table(tmp_pat
     assert info["coordinates_source"].startswith("timeseries.csv coordinates")
     mot = read_mot(tmp_path / "osim" / info["files"]["coordinates"])
     assert info["rows"] == mot.t.size == 2 * job.result.trajectory.t.size - 1
-    # on the result's own samples the interpolation returns the stored (9-digit) values
+    # on the result's own samples the interpolation returns the stored (12-digit) values
     traj = job.result.trajectory
     cols = [traj.joint_names.index(n) for n in mot.labels[3:]]
     np.testing.assert_allclose(mot.si_values()[::2, 3:], traj.q[:, cols], rtol=0, atol=1e-8)

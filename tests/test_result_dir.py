@@ -19,12 +19,12 @@ from avianid.jobs import (
     perch_job,
     write_result,
 )
-from avianid.jobs.files import COMPLETE_MARKER, dumps
+from avianid.jobs.files import COMPLETE_MARKER, CSV_SIGNIFICANT_DIGITS, dumps
 from avianid.jobs.replay import ReplayData, replay_columns, replay_from_columns
 from avianid.jobs.result_dir import job_columns, job_replay
 
-CSV_REL = 1e-8
-"""timeseries.csv holds 9 significant digits: the loaded replay is the run's to 5e-9."""
+CSV_REL = 1e-11
+"""timeseries.csv holds 12 significant digits: the loaded replay is the run's to 5e-12."""
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +47,9 @@ def written(jobs, tmp_path_factory):
 
 
 def _as_written(col) -> np.ndarray:
-    """What the CSV holds of ``col``: each value printed with 9 significant digits."""
-    return np.array([float(f"{x:.9g}") for x in np.asarray(col, dtype=float).ravel()])
+    """What the CSV holds of ``col``: each value printed with CSV_SIGNIFICANT_DIGITS digits."""
+    return np.array([float(f"{x:.{CSV_SIGNIFICANT_DIGITS}g}")
+                     for x in np.asarray(col, dtype=float).ravel()])
 
 
 @pytest.mark.parametrize("name", ["perch", "ground"])

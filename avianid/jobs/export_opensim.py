@@ -66,7 +66,7 @@ the result's absolute impulse (per direction) make the export warn: a coarser ``
 than the result's misses the short force spikes of the contact events."""
 MAX_ROWS = 1_000_000
 REEVALUATION_TOLERANCE_RAD = 1e-6
-"""Largest difference between the re-read kinematics and a result's stored coordinates (9
+"""Largest difference between the re-read kinematics and a result's stored coordinates (12
 significant digits) for the exact re-evaluation to be used."""
 _OSIM_DOC = "40000"
 

@@ -314,9 +314,16 @@ def staged_output(out_dir: str | Path, *, job: str = "output", force: bool = Fal
             shutil.rmtree(stage, ignore_errors=True)
 
 
+CSV_SIGNIFICANT_DIGITS = 12
+"""Significant digits of the CSV tables (timeseries.csv, reproduce's csv/): enough that
+positions differentiated twice at the 0.1 ms output step stay clean (9 left ~1 % of m g of
+noise in m y'' from com_y_m in free flight)."""
+
+
 def write_csv(path: str | Path, columns: dict[str, np.ndarray], *, header_lines=(),
-              precision: int = 9) -> Path:
-    """Write equal-length columns as CSV with optional '# ' comment lines first."""
+              precision: int = CSV_SIGNIFICANT_DIGITS) -> Path:
+    """Write equal-length columns as CSV with optional '# ' comment lines first
+    (``precision`` significant digits)."""
     path = Path(path)
     names = list(columns)
     arrays = [np.asarray(columns[n], dtype=float).ravel() for n in names]

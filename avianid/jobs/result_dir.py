@@ -4,7 +4,8 @@
 (:func:`avianid.jobs.files.staged_output`; the completion marker ``.avianid-complete`` last):
 
 * ``timeseries.csv``: the job's table (:mod:`avianid.jobs.tables`) and the replay columns
-  (:func:`avianid.jobs.replay.replay_columns`), 9 significant digits;
+  (:func:`avianid.jobs.replay.replay_columns`), 12 significant digits
+  (:data:`avianid.jobs.files.CSV_SIGNIFICANT_DIGITS`);
 * ``run.json``: the job's ``info`` (its JSON summary, as ``--json`` prints it);
 * the job's figures, through a ``figures`` callable given by the caller (the figures live
   in the leaf :mod:`avianid.viz`, above this layer).
