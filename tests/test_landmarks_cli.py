@@ -269,3 +269,19 @@ def test_a_frame_rate_agrees_with_times_rounded_to_the_millisecond(tmp_path):
     bad.write_text("# fps: 200\ntime_s,hip_x,hip_y\n" + rows)
     with pytest.raises(InputError, match=r"sampled at 24[0-9.]* Hz but the frame rate given is 200 Hz"):
         read_landmarks(bad)
+
+
+@pytest.mark.parametrize("flip, option", [((1.0, -1.0), "--y-axis down"), ((-1.0, 1.0), "--facing left")])
+def test_image_axes_or_a_left_facing_bird_are_named_in_the_range_error(flip, option):
+    """The dove's landmarks with y pointing down (image coordinates) or mirrored (a bird
+    facing left), read as y up and facing right: the joints leave their ranges, and the
+    error says which set-up option would fix it."""
+    from avianid.kinematics import LANDMARK_NAMES, Landmarks, landmarks_to_angles
+
+    t, _, _, pts = dove_points(lift=False)
+    xy = np.stack([pts[n] * np.array(flip) for n in LANDMARK_NAMES], axis=1)
+    with pytest.raises(InputError) as err:
+        landmarks_to_angles(Landmarks(t, LANDMARK_NAMES, xy, unit="m"))
+    assert option in str(err.value)
+    right = np.stack([pts[n] for n in LANDMARK_NAMES], axis=1)
+    assert landmarks_to_angles(Landmarks(t, LANDMARK_NAMES, right, unit="m")).q.shape == (t.size, 4)

@@ -227,9 +227,34 @@ def landmarks_to_angles(landmarks: Landmarks, *, max_length_variation: float = 0
         phi[seg] = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
     rel = absolute_to_relative(phi, limits)
     q = np.column_stack([rel[j] for j in LEG_JOINTS])
-    check_limits(q, LEG_JOINTS, limits, source=landmarks.source)
+    try:
+        check_limits(q, LEG_JOINTS, limits, source=landmarks.source)
+    except InputError as err:
+        hint = _orientation_hint(landmarks)
+        if hint is None:
+            raise
+        raise InputError(f"{err.message}. {hint}", source=err.source, field=err.field,
+                         row=err.row, value=err.value) from err
     return LandmarkAngles(landmarks.t, np.column_stack([phi[s] for s in ABSOLUTE_SEGMENTS]), q,
                           report)
+
+
+def _orientation_hint(landmarks: Landmarks) -> str | None:
+    """What a joint-range error most likely comes from when the digitising set-up is the
+    commonest slip: image coordinates (y pointing down: the hip below the toes) or a bird
+    facing left (the front toe behind the rear toe), judged at the first frame, where the
+    bird stands; None if neither."""
+    hip, rear, front = (landmarks.point(n)[0] for n in ("hip", "toe_rear", "toe_front"))
+    if hip[1] < min(rear[1], front[1]):
+        return ("At the first frame the hip is below the toes: does the y axis point down "
+                "(image coordinates)? Pass --y-axis down (y_axis='down' in the API, '# y_axis: "
+                "down' in a plain file)")
+    if front[0] < rear[0]:
+        return ("At the first frame the front toe (toe_front) is behind the rear toe "
+                "(toe_rear): does the bird face left in the image? Pass --facing left "
+                "(facing='left' in the API, '# facing: left' in a plain file), or check that "
+                "the two toe landmarks are not swapped")
+    return None
 
 
 TOE_OFF_RULE = (
