@@ -120,6 +120,8 @@ CASES = [
     ("landmarks-fps-against-the-times", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n0.002,1,2\n0.004,1,2\n"},
      ["landmarks", "l.csv", "--fps", "1000"], "500 Hz"),
     ("landmarks-fps-nan", {}, ["landmarks", "l.csv", "--fps", "nan"], "--fps"),
+    ("landmarks-unknown-unit", {"l.csv": "# unit: furlongs\ntime_s,hip_x,hip_y\n0,1,2\n0.002,1,2\n"},
+     ["landmarks", "l.csv"], "furlongs"),
     ("landmarks-duplicate-column", {"l.csv": "time_s,hip_x,hip_y,knee_x,knee_y,knee_x\n0,1,2,3,4,5\n"},
      ["landmarks", "l.csv"], "both give knee x"),
     ("landmarks-time-in-ms-names-the-input", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n2,1,2\n4,1,2\n"},

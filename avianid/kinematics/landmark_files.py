@@ -115,7 +115,8 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
       camera; ``fps`` is required.  DLTdv's origin is the lower-left corner (y up).
     * Plain CSV: optional ``# key: value`` lines (``fps``, ``unit``, ``y_axis``, ``facing``,
       ``source``, ``notes``), a header ``time_s`` (or ``frame``, needing fps), then
-      ``<landmark>_x``, ``<landmark>_y`` pairs.  y up unless ``y_axis: down``.
+      ``<landmark>_x``, ``<landmark>_y`` pairs.  y up unless ``y_axis: down``; ``unit``
+      one of :data:`LENGTH_UNITS` (px by default: it labels the reported lengths).
 
     ``y_axis`` ("up"/"down") and ``facing`` ("right"/"left": the way the bird faces in the
     image) override the defaults; the result has x forward and y up.  ``names`` (file name ->
@@ -214,8 +215,16 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
                              field="min_likelihood")
         filled = _fill_unlikely(xy, data, t, order, chosen, likelihood, labels, min_likelihood,
                                 max_gap_frames, source)
-    return Landmarks(t, tuple(order), xy, unit=unit or meta.get("unit", "px"), source=source,
-                     filled=filled)
+    unit = (unit or meta.get("unit", "px")).strip()
+    if unit.lower() not in LENGTH_UNITS:
+        raise InputError(f"unknown length unit {unit!r}; give one of {', '.join(LENGTH_UNITS)} "
+                         "(it labels the lengths reported: the angles do not depend on it)",
+                         source=source, field="unit", value=unit)
+    return Landmarks(t, tuple(order), xy, unit=unit.lower(), source=source, filled=filled)
+
+
+LENGTH_UNITS = ("px", "mm", "cm", "m")
+"""The length units a landmark file may give (``unit``; pixels by default)."""
 
 
 def _fill_unlikely(xy, data, t, order, chosen, likelihood, labels, min_likelihood: float,
