@@ -282,3 +282,29 @@ def test_text_summaries_report_the_plate():
     (line,) = _force_plate_line(info)
     assert "estimated from F_y" in line and "137.00 ms" in line and "R^2 of F_y 1.000" in line
     assert _force_plate_line({}) == []
+
+
+def test_a_record_of_the_force_on_the_plate_is_refused():
+    """Negated forces (the plate's reaction, not the bird's) would align at a spurious offset
+    with a high correlation of -F_y; they are refused, naming the fix."""
+    rec = _record(0.05)
+    plate = ForcePlateRecord(rec.t, -rec.force_n)
+    with pytest.raises(InputError, match="negate the force columns") as err:
+        compare_force_plate(plate, _predicted())
+    assert err.value.field == "fy_n"
+
+
+def test_doubtful_comparisons_warn_and_a_clean_one_does_not():
+    """A good record: no warnings.  Swapped columns, newtons read as kilonewtons, and a
+    record starting too late for the correlation to see the peak each warn (the comparison
+    is still made: none is certainly wrong input)."""
+    pred = _predicted()
+    assert compare_force_plate(_record(0.05), pred).info["warnings"] == []
+    rec = _record(0.05)
+    swapped = ForcePlateRecord(rec.t, rec.force_n[:, ::-1])
+    assert any("swapped" in w for w in compare_force_plate(swapped, pred, offset_s=0.05).info["warnings"])
+    kilo = ForcePlateRecord(rec.t, rec.force_n / 1000.0)
+    assert any("units" in w for w in compare_force_plate(kilo, pred, offset_s=0.05).info["warnings"])
+    weak = compare_force_plate(_record(0.05, sigma_y=3 * W, seed=1), pred)
+    assert weak.info["fy_correlation_at_offset"] < 0.8
+    assert any("weak F_y correlation" in w for w in weak.info["warnings"])

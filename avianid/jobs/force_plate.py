@@ -19,7 +19,12 @@ Then the record is interpolated linearly at the run's sample times over the comp
 * ``rms_error_cop_x_m``: on the samples where both F_y are at least
   :data:`COP_MIN_FY_OVER_WEIGHT` m g (the CoP is undefined as F_y -> 0); the measured CoP is
   the record's ``cop_x_m`` or, failing that, M_z / F_y;
-* ``rms_error_mz_n_m``: when the record gives the moment.
+* ``rms_error_mz_n_m``: when the record gives the moment;
+* ``warnings``: what makes the comparison doubtful (a weak correlation under an estimated
+  offset, a peak far from the predicted one, |F_x| above |F_y|: swapped columns?).
+
+A record whose F_y is negative over most of it (the force on the plate, not on the bird)
+is an error.
 """
 
 from __future__ import annotations
@@ -160,6 +165,7 @@ def compare_force_plate(record: ForcePlateRecord, predicted: PredictedLoads, *,
     meas = np.c_[np.interp(tr, record.t, record.force_n[:, 0]),
                  np.interp(tr, record.t, record.force_n[:, 1])]
     pred = predicted.force_n
+    _check_sign(record, meas, pred)
     err = meas - pred
 
     def r2(j):
@@ -207,9 +213,53 @@ def compare_force_plate(record: ForcePlateRecord, predicted: PredictedLoads, *,
         "rms_error_mz_n_m": (float(np.sqrt(np.mean((meas_moment - predicted.moment_z_n_m) ** 2)))
                              if meas_moment is not None else None),
     }
+    info["warnings"] = _warnings(meas, pred, info)
     return ForcePlateComparison(t_s=t, measured_force_n=meas, predicted_force_n=pred,
                                 measured_cop_x_m=meas_cop, predicted_cop_x_m=pred_cop,
                                 weight_n=w, info=info)
+
+
+MIN_OFFSET_CORRELATION = 0.8
+"""Below this peak correlation of F_y an estimated time offset is flagged as unreliable."""
+PEAK_RATIO_RANGE = (0.2, 5.0)
+"""Measured over predicted peak F_y outside this range is flagged (units?)."""
+
+
+def _dominant_fy(force: np.ndarray) -> bool:
+    fx, fy = np.median(np.abs(force), axis=0)
+    return bool(fy >= fx)
+
+
+def _check_sign(record: ForcePlateRecord, meas: np.ndarray, pred: np.ndarray) -> None:
+    """A record of the force on the plate (the bird's weight pressing down) instead of on
+    the bird: over the compared span its F_y is mostly negative where the bird's is
+    positive (and F_y, not F_x, dominates it: else the columns may be swapped)."""
+    measured, predicted = float(np.median(meas[:, 1])), float(np.median(pred[:, 1]))
+    if measured < 0.0 < predicted and _dominant_fy(meas):
+        raise InputError(f"F_y is negative over most of the compared span (median {measured:.4g} "
+                         f"N, the predicted median {predicted:.4g} N): a record of the force on "
+                         "the plate? the comparison takes the force on the bird (+y up): negate "
+                         "the force columns (and any moment)", source=record.source, field="fy_n")
+
+
+def _warnings(meas: np.ndarray, pred: np.ndarray, info: dict) -> list[str]:
+    """What makes a comparison doubtful without making the record wrong: a weak correlation
+    under an estimated offset, a peak far from the predicted one, F_x dominating where the
+    prediction's F_y does (over the compared span)."""
+    out = []
+    corr = info["fy_correlation_at_offset"]
+    if corr is not None and corr < MIN_OFFSET_CORRELATION:
+        out.append(f"the estimated time offset rests on a weak F_y correlation (r = {corr:.2f}): "
+                   "check that the record covers the take-off, or give --force-plate-offset")
+    ratio = info["peak_fy_measured_over_weight"] / info["peak_fy_predicted_over_weight"]
+    lo, hi = PEAK_RATIO_RANGE
+    if not lo <= ratio <= hi:
+        out.append(f"the measured peak F_y is {ratio:.3g} times the predicted one: check the "
+                   "record's units (newtons expected) and that it is this bird's")
+    if _dominant_fy(pred) and not _dominant_fy(meas):
+        out.append("|F_x| exceeds |F_y| over most of the compared span: are the x and y force columns "
+                   "swapped?")
+    return out
 
 
 def perch_loads(reactions, valid_t_over_T: float) -> PredictedLoads:

@@ -18,7 +18,8 @@ def _force_plate_line(info: dict) -> list[str]:
             f"RMS error F_x {fp['rms_error_fx_over_weight']:.3f}, F_y {fp['rms_error_fy_over_weight']:.3f} "
             f"m g{cop}; R^2 of F_y {fp['r2_fy']:.3f}; peak F_y measured "
             f"{fp['peak_fy_measured_over_weight']:.3f}, predicted "
-            f"{fp['peak_fy_predicted_over_weight']:.3f} m g"]
+            f"{fp['peak_fy_predicted_over_weight']:.3f} m g"] + [
+        f"  force plate warning: {w}" for w in fp.get("warnings", ())]
 
 
 def _wings_line(info: dict) -> str:
