@@ -521,3 +521,21 @@ def test_kinematics_file_route_and_wing_columns(tmp_path):
     assert set(ref) - set(scalars) == {"sign_changes"}  # nested: the single job's JSON only
     for key, value in scalars.items():
         assert out[key] == pytest.approx(value, rel=1e-12, nan_ok=True), key
+
+
+def test_an_out_holding_another_jobs_sweep_or_foreign_files_is_refused(tmp_path, reference,
+                                                                        perch_spec_path):
+    """A sweep adds to its directory: another job's sweep there, or files that are no
+    sweep's, would be mixed with its cases; the same job's sweep is taken (resumed)."""
+    ground = sweep.load_spec(write(tmp_path / "g.toml", 'job = "ground"\n[grid]\ndt = [1e-5]\n'))
+    with pytest.raises(InputError, match="'perch' sweep") as err:
+        sweep.run_sweep(ground, reference, workers=0, progress=False)
+    assert err.value.field == "out"
+    foreign = tmp_path / "notes"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("mine\n", encoding="utf-8")
+    with pytest.raises(InputError, match="holds no sweep"):
+        sweep.run_sweep(ground, foreign, workers=0, progress=False)
+    assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]  # nothing written
+    again = sweep.run_sweep(sweep.load_spec(perch_spec_path), reference, workers=0, progress=False)
+    assert again.ok and again.ran == 0 and again.skipped == N_PERCH

@@ -197,6 +197,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 0):
         raise InputError("must be an integer >= 0", field="workers", value=workers)
+    _check_out_dir(spec, out)
     start = None if scheduler else pool_start_method()  # a bad override fails before any file
     cases_dir = out / "cases"
     cases_dir.mkdir(parents=True, exist_ok=True)
@@ -268,6 +269,37 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
     return SweepReport(out_dir=str(out), n_cases=len(spec.cases), ran=ran, skipped=skipped,
                        failed=failed, not_run=not_run, elapsed_s=time.perf_counter() - t0,
                        backend=backend, problems=tuple(problems), workers=n_workers)
+
+
+def _check_out_dir(spec: SweepSpec, out: Path) -> None:
+    """Refuse an output directory that holds another job's sweep, or files that are not a
+    sweep's (besides the spec's own input files): a sweep adds to its directory, so they
+    would be mixed with its cases.  The same job's sweep is resumed (its case records reused
+    where their parameters match) or extended."""
+    if not out.is_dir():
+        return
+    previous = out / "spec.json"
+    if previous.is_file():
+        try:
+            job = json.loads(previous.read_text(encoding="utf-8")).get("job")
+        except (OSError, ValueError, AttributeError):
+            job = None
+        if job != spec.job:
+            raise InputError(f"holds {'a ' + repr(job) if job else 'an unreadable'} sweep "
+                             f"(spec.json), and this spec is a {spec.job!r} sweep: give another "
+                             "--out (a sweep adds its cases to the directory)", source=str(out),
+                             field="out")
+        return
+    inputs = {os.path.realpath(str(c.params[k])) for c in spec.cases for k in c.input_files
+              if isinstance(c.params.get(k), str)}
+    inputs.add(os.path.realpath(spec.source))
+    others = sorted(p.name for p in out.iterdir()
+                    if p.name not in ("cases", ".lock") and os.path.realpath(p) not in inputs)
+    if others:
+        raise InputError(f"is not empty and holds no sweep (no spec.json; it has "
+                         f"{', '.join(others[:3])}{', ...' if len(others) > 3 else ''}): give an "
+                         "empty or new --out (a sweep adds its files to the directory)",
+                         source=str(out), field="out")
 
 
 def default_out_dir(spec_path: str | Path) -> Path:
