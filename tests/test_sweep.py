@@ -539,3 +539,18 @@ def test_an_out_holding_another_jobs_sweep_or_foreign_files_is_refused(tmp_path,
     assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]  # nothing written
     again = sweep.run_sweep(sweep.load_spec(perch_spec_path), reference, workers=0, progress=False)
     assert again.ok and again.ran == 0 and again.skipped == N_PERCH
+
+
+def test_allow_implausible_is_a_sweep_key_and_the_message_names_it(tmp_path):
+    """A geometric scale that leaves the plausible bird ranges is refused with advice that
+    a sweep can follow (its own allow_implausible key), and accepted with it."""
+    from avianid.errors import MorphologyError
+    from avianid.studies.sweep import memo
+
+    with pytest.raises(MorphologyError, match="a sweep spec: allow_implausible = true"):
+        memo.species_morphology("guinea_fowl", 0.01, 1.0)
+    tiny = memo.species_morphology("guinea_fowl", 0.01, 1.0, allow_implausible=True)
+    assert tiny.mass_kg == pytest.approx(load_species("guinea_fowl").mass_kg * 1e-6, rel=1e-12)
+    spec = sweep.load_spec(write(tmp_path / "tiny.toml", 'job = "ground"\n[base]\nallow_implausible '
+                                 '= true\n[grid]\ngeometric_scale = [1.0, 0.01]\n'))
+    assert all(c.params["allow_implausible"] is True for c in spec.cases)

@@ -208,7 +208,8 @@ class Morphology:
                         f"{what} {x:g} {unit} is implausible for a bird (|value| expected in "
                         f"[{lo:g}, {hi:g}] {unit}); if it is really meant, add "
                         "'allow_implausible = true' at the top of the species TOML (or give a job "
-                        "--allow-implausible)", source=src, field=self._field_name(fld), value=v)
+                        "--allow-implausible; a sweep spec: allow_implausible = true)", source=src,
+                        field=self._field_name(fld), value=v)
 
     # ---- derived quantities -------------------------------------------------------------
     @property
@@ -419,7 +420,8 @@ def morphology_from_toml(path: str | Path, *, allow_implausible: bool = False) -
         raise MorphologyError(f"{m:g} kg is implausible for a bird (expected in [{lo:g}, "
                               f"{hi:g}] kg); if it is really meant, add 'allow_implausible = "
                               "true' at the top of the species TOML (or give a job "
-                              "--allow-implausible)", source=src, field="mass.total", value=m)
+                              "--allow-implausible; a sweep spec: allow_implausible = true)",
+                              source=src, field="mass.total", value=m)
     v = lambda s, k: values[(s, k)]  # noqa: E731
     try:
         return _morphology(names, m, v, sources, src, allow or allow_implausible, values)

@@ -41,7 +41,8 @@ def _model_options(params: Mapping[str, Any]):
 
     return ModelOptions(wings=params["wings"], massive_legs=params["massive_legs"],
                         slenderness=params["slenderness"], cog_shift_m=params["cog_shift_m"],
-                        foot=params.get("foot", "rigid"))
+                        foot=params.get("foot", "rigid"),
+                        allow_implausible=params.get("allow_implausible", False))
 
 
 def _morphology(params: Mapping[str, Any]):
@@ -49,7 +50,8 @@ def _morphology(params: Mapping[str, Any]):
     x k s^3)."""
     from .memo import species_morphology
 
-    return species_morphology(params["species"], params["geometric_scale"], params["mass_scale"])
+    return species_morphology(params["species"], params["geometric_scale"], params["mass_scale"],
+                              params.get("allow_implausible", False))
 
 
 def _bird(params: Mapping[str, Any]):

@@ -15,6 +15,7 @@ import copy
 import hashlib
 from collections import OrderedDict
 from collections.abc import Callable, Hashable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -47,20 +48,26 @@ def _remembered(store: OrderedDict, key: Hashable | None, load: Callable[[], Any
     return copy.deepcopy(store[key])
 
 
-def species_morphology(species: str, geometric_scale: float, mass_scale: float):
+def species_morphology(species: str, geometric_scale: float, mass_scale: float,
+                       allow_implausible: bool = False):
     """The :class:`avianid.model.morphology.Morphology` of a sweep's species value (bundled
-    name or TOML path), lengths x ``geometric_scale`` s and masses x ``mass_scale`` k s^3."""
+    name or TOML path), lengths x ``geometric_scale`` s and masses x ``mass_scale`` k s^3
+    (``allow_implausible``: accept values, the scaled ones included, outside the plausible
+    bird ranges)."""
     from ...model.morphology import SPECIES_DIR, load_species
 
     def load():
-        morph = load_species(species)
+        morph = load_species(species, allow_implausible=allow_implausible)
+        if allow_implausible and not morph.allow_implausible:
+            morph = replace(morph, allow_implausible=True)
         if geometric_scale != 1.0 or mass_scale != 1.0:
             morph = morph.scaled(length=geometric_scale, mass=mass_scale * geometric_scale**3)
         return morph
 
     path = Path(species) if species.endswith(".toml") else SPECIES_DIR / f"{species}.toml"
     file = _file_key(path) if "/" not in species or species.endswith(".toml") else None
-    key = None if file is None else (species, file, float(geometric_scale), float(mass_scale))
+    key = None if file is None else (species, file, float(geometric_scale), float(mass_scale),
+                                     bool(allow_implausible))
     return _remembered(_species, key, load)
 
 

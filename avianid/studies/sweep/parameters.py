@@ -207,6 +207,9 @@ _PARAMETER_LIST = (
     Parameter("geometric_scale", "float", _BOTH,
               "isometric scale s: lengths x s, masses x s^3 (same joint kinematics)",
               default=1.0, positive=True, low=0.01, high=100.0),
+    Parameter("allow_implausible", "bool", _BOTH,
+              "accept a morphology (the scaled one included) outside the plausible bird "
+              "ranges, as a species TOML's allow_implausible does", default=False),
     Parameter("mass_scale", "float", _BOTH,
               "extra mass factor k on every mass (geometry fixed); with geometric_scale s "
               "the masses are x k s^3", default=1.0, positive=True, low=1e-3, high=1e3),
