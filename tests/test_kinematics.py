@@ -509,3 +509,22 @@ def test_time_order_errors_read_alike_in_every_reader(tmp_path):
         assert err.value.message == expected, err.value
         assert err.value.row == 4
     assert (kfile.value.field, pfile.value.field) == ("time_s", "time_s")
+
+
+def test_the_api_takes_numbers_in_seconds_with_clear_errors():
+    """JointMotion's constructors check what the file reader checks: numbers, and a time
+    axis in seconds (milliseconds give a take-off a million times too slow); sample() and
+    evaluate() name t for times that are not numbers."""
+    t = np.linspace(0.0, 0.2, 11)
+    q = np.zeros((11, 1))
+    with pytest.raises(InputError, match="milliseconds") as err:
+        JointMotion.cubic_spline(1000.0 * t, q, ("knee",))
+    assert err.value.field == "t"
+    with pytest.raises(InputError, match="must be numbers") as err:
+        JointMotion.cubic_spline(["a"] * 11, q, ("knee",))
+    assert err.value.field == "t"
+    motion = JointMotion.cubic_spline(t, q, ("knee",))
+    for call in (motion.sample, motion.evaluate):
+        with pytest.raises(InputError, match="must be times") as err:
+            call(np.array(["a"]))
+        assert err.value.field == "t"

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import InputError
-from ._validate import _check_finite, _check_names, _check_time
+from ._validate import _check_finite, _check_names, _check_time, check_time_unit
 
 if TYPE_CHECKING:  # scipy loads only where a spline is smoothed (~0.5 s to import)
     import scipy.interpolate as si
@@ -131,8 +131,8 @@ class _FunctionBlock:
 def _check_knots(t, q, joint_names, source, min_n, what):
     """Validate (t, q, names) where the data enter; errors name column and row."""
     names = _check_names(joint_names)
-    t = np.asarray(t, dtype=float)
-    q = np.asarray(q, dtype=float)
+    t = _numbers(t, "t", source)
+    q = _numbers(q, "q", source)
     if t.ndim != 1:
         raise InputError(f"time must be 1-D, got shape {t.shape}", source=source, field="t")
     if q.ndim == 1 and len(names) == 1:
@@ -146,7 +146,17 @@ def _check_knots(t, q, joint_names, source, min_n, what):
     _check_finite(((t[:, None], ("t",)), (q, names)), "value is not finite (NaN/inf); "
                   "nothing is dropped, so fix or remove the row", source)
     _check_time(t, source)
+    check_time_unit(t, source, "t")
     return t, q, names
+
+
+def _numbers(x, field: str, source) -> np.ndarray:
+    """``x`` as a float array, or an InputError naming ``field`` (strings, objects)."""
+    try:
+        return np.asarray(x, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputError(f"must be numbers, got {type(x).__name__} ({err})", source=source,
+                         field=field) from None
 
 
 def _bspline_derivative_matrix(knots: np.ndarray, k: int) -> sp.csr_matrix:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import finite
 from ..errors import InputError, UnknownNameError
 from ._validate import _check_names, _check_time, _check_units, _frozen_array
 from .splines import (
@@ -266,13 +267,15 @@ class JointMotion:
         dt = (t[-1] - t[0]) / (t.size - 1)
         if cutoff_hz is not None:
             nyquist = 0.5 / dt
-            if not (math.isfinite(cutoff_hz) and 0 < cutoff_hz < nyquist):
+            cutoff_hz = finite(cutoff_hz, "cutoff_hz")
+            if not 0 < cutoff_hz < nyquist:
                 raise InputError(f"must be in (0, {nyquist:.4g}) Hz (the Nyquist frequency of "
                                  f"samples {dt:.4g} s apart)", source=source,
                                  field="cutoff_hz", value=cutoff_hz)
             lam_tau = (2 * math.pi * cutoff_hz * dt) ** -6
         else:
-            if not (math.isfinite(smoothing) and smoothing > 0):
+            smoothing = finite(smoothing, "smoothing")
+            if not smoothing > 0:
                 raise InputError("must be a positive number [s^5]", source=source,
                                  field="smoothing", value=smoothing)
             lam_tau = smoothing / dt**5
@@ -324,7 +327,10 @@ class JointMotion:
             lo = hi = float(t)
             t = np.array([lo])
         else:
-            t = np.asarray(t, dtype=float)
+            try:
+                t = np.asarray(t, dtype=float)
+            except (TypeError, ValueError) as err:
+                raise InputError(f"must be times [s], got {err}", field="t") from None
             if t.ndim == 0:
                 t = t.reshape(1)
             elif t.ndim != 1:
@@ -352,6 +358,6 @@ class JointMotion:
 
     def sample(self, t: np.ndarray) -> Trajectory:
         """A :class:`Trajectory` on the time grid ``t`` (1-D, strictly increasing)."""
-        t = np.asarray(t, dtype=float)
         q, v, a = self.evaluate(t)
+        t = np.asarray(t, dtype=float)
         return Trajectory(t, q, v, a, self.joint_names, self.units)
