@@ -93,6 +93,8 @@ BAD_SPECS = [
      'wings = true\n[[case]]\nmass_scale = 1\n', "case"),
     ("unknown trial", 'job = "perch"\n[base]\nkinematics = "no_such_trial"\n[grid]\n'
      'wings = [true]\n', "kinematics"),
+    ("cut-off for knots", 'job = "ground"\n[base]\ncutoff_hz = 10.0\n[grid]\ndt = [1e-5]\n',
+     "cutoff_hz"),
     ("aerodynamics without wings",
      'job = "perch"\n[base]\nwings = false\nkinematics = "synthetic"\n[grid]\n'
      'aerodynamics = [true]\n', "aerodynamics"),

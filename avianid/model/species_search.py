@@ -187,9 +187,10 @@ def names_of(morphology) -> frozenset[str]:
 
 
 def check_file_species(file_species: str | None, morphology, *, source: str,
-                       dirs: Iterable[str | Path] = ()) -> None:
+                       dirs: Iterable[str | Path] = (), chooser: str = "--species") -> None:
     """Refuse a kinematics file whose ``species`` does not name ``morphology`` (the species
-    the caller chose); a placeholder (:data:`PLACEHOLDER_SPECIES`) or absent value passes."""
+    the caller chose, by ``chooser``: the option or key the fix names); a placeholder
+    (:data:`PLACEHOLDER_SPECIES`) or absent value passes."""
     if is_placeholder(file_species):
         return
     if set(_candidates(file_species)) & names_of(morphology):
@@ -199,7 +200,7 @@ def check_file_species(file_species: str | None, morphology, *, source: str,
              f"; it matches no species TOML either ({HOW_TO_ADD})")
     chosen = f"{morphology.name} ({morphology.path or 'given as a Morphology'})"
     raise InputError(f"the file says species {file_species!r} but the species chosen is "
-                     f"{chosen}{other}; drop --species to use the file's species, or fix the "
+                     f"{chosen}{other}; drop {chooser} to use the file's species, or fix the "
                      "file's '# species:' line", source=source, field="species",
                      value=file_species)
 

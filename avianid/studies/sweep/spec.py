@@ -126,6 +126,21 @@ def _check_wing_columns(cases, source: str) -> None:
                              "wings = false", source=source, field="wings", value=True)
 
 
+def _check_cutoffs(cases, source: str) -> None:
+    """A smoothing cut-off applies to dense (frame-by-frame) kinematics only: check each
+    file a case gives one for once, now, rather than in every case."""
+    from ...kinematics.csv_file import read_kinematics
+
+    for name in sorted({c.params["kinematics"] for c in cases if c.params.get("cutoff_hz")}):
+        if name == SYNTHETIC:
+            continue
+        sampling = read_kinematics(kinematics_file(name)).metadata.sampling
+        if sampling != "dense":
+            raise InputError(f"cutoff_hz applies to 'sampling: dense' kinematics; {name!r} has "
+                             f"'sampling: {sampling}' (its knots are interpolated, not "
+                             "smoothed): remove cutoff_hz", source=source, field="cutoff_hz")
+
+
 def _resolve_species(points: list[dict], given: list[bool], source: str) -> None:
     """Each case's species: where the spec sets none, the one its kinematics file's
     ``species`` names (the job's bundled species for the synthetic kinematics); where it
@@ -153,7 +168,8 @@ def _resolve_species(points: list[dict], given: list[bool], source: str) -> None
             checked.add(key)
             value = params["species"]
             morph = load_species(value, species_dirs=())
-            check_file_species(said[kin], morph, source=str(path))
+            check_file_species(said[kin], morph, source=str(path),
+                               chooser=f"the spec's species ({source})")
 
 
 SWEEP_INTEGRATOR = "adaptive"
@@ -368,6 +384,7 @@ def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
         cases.append(SweepCase(index=len(cases), params=params, case_id=cid, label=label,
                                input_files=used))
     _check_wing_columns(cases, source)
+    _check_cutoffs(cases, source)
     for c in cases:
         if c.params.get("aerodynamics") and not c.params.get("wings"):
             raise InputError(f"case {c.index + 1} asks for aerodynamics without wings; set "
