@@ -75,14 +75,14 @@ def path_exists(path: str | Path) -> bool:
 
 
 def check_output(path: str | Path, option: str, *, directory: bool, inputs=(),
-                 read_whole=()) -> Path:
+                 protected=()) -> Path:
     """Refuse, before any work, an output path that cannot be written: under a regular
     file, a directory given for a file (or a file for a directory), or in a missing or
     read-only folder (a file's folder must exist; a directory's parents are created); or
     one that would destroy an input (``inputs``: the paths the command reads): the same
-    file, or for a directory (replaced whole) one holding an input; or an existing path
-    inside one of the directories ``read_whole`` (every file of which is an input: a
-    result directory)."""
+    file, or for a directory (replaced whole) one holding an input; or one of the files
+    ``protected`` (a result directory's own files, which the command reads), or a directory
+    holding one."""
     p = Path(path)
     source = str(path)
     out = os.path.realpath(p)
@@ -94,13 +94,13 @@ def check_output(path: str | Path, option: str, *, directory: bool, inputs=(),
             what = "is the input" if inp == out else f"holds the input {given}"
             raise InputError(f"{what}: writing there would destroy it; choose another path",
                              source=source, field=option)
-    for given in read_whole:
-        if given is None or not path_exists(Path(given)) or not path_exists(p):
-            continue
-        if Path(out).is_relative_to(os.path.realpath(given)):
-            # an existing file (or folder) of a directory read whole, e.g. a result's table
-            raise InputError(f"is part of the input {given}: writing there would destroy it; "
-                             "choose another path", source=source, field=option)
+    for given in protected:
+        inp = os.path.realpath(given)
+        if inp == out or (directory and Path(inp).is_relative_to(out)):
+            # e.g. a result's own table, which the command reads
+            raise InputError(f"{'is' if inp == out else 'holds'} {given}, a file of the result "
+                             "read: writing there would destroy it; choose another path",
+                             source=source, field=option)
     if path_exists(p):
         if directory and not p.is_dir():
             raise InputError("exists and is not a directory; give a directory path",

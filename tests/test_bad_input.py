@@ -91,8 +91,10 @@ CASES = [
      ["kinematics", "k.csv", "--to-mot", "k.csv"], "is the input"),
     ("ground-out-holds-the-input", {"d/": None, "d/k.csv": kinematics_csv(good_rows())},
      ["ground", "d/k.csv", "--out", "d", "--force"], "holds the input"),
-    ("replay-html-over-the-results-table", {"r/": None, "r/timeseries.csv": "t_s\n0\n"},
-     ["replay", "r", "--html", "r/timeseries.csv"], "part of the input"),
+    ("replay-html-over-the-results-table", {"r/": None, "r/timeseries.csv": "t_s\n0\n",
+                                            "r/.avianid-complete": '{"format": "avianid-result", '
+                                            '"version": 1, "job": "perch", "files": ["timeseries.csv"]}'},
+     ["replay", "r", "--html", "r/timeseries.csv"], "a file of the result"),
     ("landmarks-out-is-the-input", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n"},
      ["landmarks", "l.csv", "--out", "l.csv"], "is the input"),
     ("kinematics-one-column-in-radians", {"k.csv": (
@@ -120,6 +122,9 @@ CASES = [
     ("landmarks-fps-against-the-times", {"l.csv": "time_s,hip_x,hip_y\n0,1,2\n0.002,1,2\n0.004,1,2\n"},
      ["landmarks", "l.csv", "--fps", "1000"], "500 Hz"),
     ("landmarks-fps-nan", {}, ["landmarks", "l.csv", "--fps", "nan"], "--fps"),
+    ("landmarks-duplicate-frame-in-frames", {"l.csv": "# fps: 500\nframe,hip_x,hip_y\n1001,1,2\n1002,1,2\n"
+                                                     "1002,1,2\n"},
+     ["landmarks", "l.csv"], "duplicate frame 1002 after 1002"),
     ("landmarks-unknown-unit", {"l.csv": "# unit: furlongs\ntime_s,hip_x,hip_y\n0,1,2\n0.002,1,2\n"},
      ["landmarks", "l.csv"], "furlongs"),
     ("landmarks-duplicate-column", {"l.csv": "time_s,hip_x,hip_y,knee_x,knee_y,knee_x\n0,1,2,3,4,5\n"},
@@ -375,8 +380,10 @@ def test_outputs_that_destroy_no_input_are_taken(tmp_path, monkeypatch, capsys):
                  ["perch", "--no-wings", "--json", "--species", "diamond_dove", "--out", "diamond_dove"]):
         assert main(argv) == 0
         assert main(argv) == 0, capsys.readouterr().err
-    # a new file inside a result directory adds to it (an existing one is refused above)
-    assert main(["replay", "perch", "--html", "perch/replay.html"]) == 0, capsys.readouterr().err
+    # a file of one's own inside a result directory is written, and written again (the
+    # result's own files are refused above)
+    for _ in range(2):
+        assert main(["replay", "perch", "--html", "perch/replay.html"]) == 0, capsys.readouterr().err
     (tmp_path / "res").mkdir()
     spec = tmp_path / "res" / "stiffness.toml"
     spec.write_text((SWEEPS_DIR / "stiffness.toml").read_text(encoding="utf-8"), encoding="utf-8")

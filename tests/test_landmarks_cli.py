@@ -285,3 +285,13 @@ def test_image_axes_or_a_left_facing_bird_are_named_in_the_range_error(flip, opt
     assert option in str(err.value)
     right = np.stack([pts[n] for n in LANDMARK_NAMES], axis=1)
     assert landmarks_to_angles(Landmarks(t, LANDMARK_NAMES, right, unit="m")).q.shape == (t.size, 4)
+
+
+@pytest.mark.parametrize("written, unit", [("pixels", "px"), ("Millimetres", "mm"), ("m", "m"),
+                                           ("centimeters", "cm")])
+def test_length_units_by_symbol_or_name(tmp_path, written, unit):
+    from avianid.kinematics import read_landmarks
+
+    path = tmp_path / "l.csv"
+    path.write_text(f"# unit: {written}\ntime_s,hip_x,hip_y\n0,1,2\n0.002,1,2\n", encoding="utf-8")
+    assert read_landmarks(path).unit == unit

@@ -76,7 +76,7 @@ def test_run_perch_refuses_a_toe_off_outside_the_trajectory_and_unsampled_kinema
     bird = load_bird("diamond_dove", "ground", wings=False)
     trial = load_trial("diamond_dove_perch", wings=False, limits=bird.joint_limits())
     traj = trial.sample(n=200)
-    for T, words in ((165.0, "outside the kinematics' span"), (0.0, "outside"),
+    for T, words in ((165.0, "outside the sampled kinematics' span"), (0.0, "outside"),
                      ("0.165", None), (float("nan"), "finite")):
         if words is None:  # a numeric string is a number: the same result as the float
             assert run_perch(bird, traj, T).summary == run_perch(bird, traj, 0.165).summary
@@ -84,6 +84,9 @@ def test_run_perch_refuses_a_toe_off_outside_the_trajectory_and_unsampled_kinema
         with pytest.raises(InputError, match=words) as err:
             run_perch(bird, traj, T)
         assert err.value.field == "toe_off_time_s"
+    # a toe-off at the file's end, which a sampling grid may stop short of, is taken
+    grid = trial.sample(dt=1e-3)
+    assert run_perch(bird, grid, float(grid.t[-1]) + 0.5e-3).summary is not None
     for wrong in (trial, trial.motion):
         with pytest.raises(InputError, match="sampled kinematics") as err:
             run_perch(bird, wrong, 0.165)

@@ -556,3 +556,21 @@ def test_allow_implausible_is_a_sweep_key_and_the_message_names_it(tmp_path):
     spec = sweep.load_spec(write(tmp_path / "tiny.toml", 'job = "ground"\n[base]\nallow_implausible '
                                  '= true\n[grid]\ngeometric_scale = [1.0, 0.01]\n'))
     assert all(c.params["allow_implausible"] is True for c in spec.cases)
+    # and the case's model is built with it: the guinea fowl at 1 % scale (1.4 mg)
+    from avianid.studies.sweep import cases
+
+    bird = cases._bird(spec.cases[1].params)
+    assert bird.total_mass_kg == pytest.approx(tiny.mass_kg, rel=1e-9)
+    with pytest.raises(MorphologyError):
+        cases._bird({**spec.cases[1].params, "allow_implausible": False})
+
+
+def test_a_parameter_added_later_leaves_older_case_ids_alone():
+    """allow_implausible at its default (False) is not part of a case's identity, so a sweep
+    written before the key existed resumes instead of running every case again."""
+    from avianid.studies.sweep.spec import case_id, case_identity
+
+    params = {"dt": 1e-5, "stiffness": "firm"}
+    assert case_id("ground", {**params, "allow_implausible": False}) == case_id("ground", params)
+    assert case_id("ground", {**params, "allow_implausible": True}) != case_id("ground", params)
+    assert case_identity({**params, "allow_implausible": False}) == case_identity(params)

@@ -64,9 +64,23 @@ def output(args, option: str, *, directory: bool, replaced_whole: bool = True) -
     value = getattr(args, name, None)
     if value:
         inputs = [] if directory and not replaced_whole else input_paths(args)
-        whole = getattr(args, "result_dir", None)  # one result directory, or several (replay)
         check_output(value, option, directory=directory, inputs=inputs,
-                     read_whole=whole if isinstance(whole, list) else [whole])
+                     protected=result_files(args))
+
+
+def result_files(args) -> list[Path]:
+    """The files of the result directories among ``args`` (``result_dir``: one, or several
+    for replay): those its completion marker lists, and the marker."""
+    from ..jobs.files import COMPLETE_MARKER, read_marker
+
+    given = getattr(args, "result_dir", None)
+    out = []
+    for d in given if isinstance(given, list) else [given]:
+        marker = read_marker(d) if isinstance(d, (str, Path)) else None
+        if marker is not None:
+            out += [Path(d) / f for f in marker.get("files", []) if isinstance(f, str)]
+            out.append(Path(d) / COMPLETE_MARKER)
+    return out
 
 
 INPUT_ARGUMENTS = ("file", "kinematics", "spec", "force_plate", "result_dir", "species",

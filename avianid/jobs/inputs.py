@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
-from .._checks import finite, in_range
+from .._checks import finite, flag, in_range
 from ..conventions import ALL_WING_JOINTS
 from ..errors import InputError, UnknownNameError
 from ..kinematics.csv_file import read_kinematics
@@ -50,9 +50,10 @@ class ModelOptions(ModelVariant):
     def __post_init__(self) -> None:
         if self.foot not in FOOT_MODELS:
             raise UnknownNameError("foot model", str(self.foot), FOOT_MODELS)
-        if self.wings is not None and not isinstance(self.wings, bool):
-            raise InputError(f"must be true, false or None (by the data), got {self.wings!r}",
-                             field="wings", value=self.wings)
+        if self.wings is not None:  # None: decided by the data
+            object.__setattr__(self, "wings", flag(self.wings, "wings"))
+        object.__setattr__(self, "allow_implausible",
+                           flag(self.allow_implausible, "allow_implausible"))
         finite(self.cog_shift_m, "--cog-shift (cog_shift_m)")
         if not self.allow_implausible:
             in_range(self.cog_shift_m, "--cog-shift (cog_shift_m)", -0.5, 0.5, unit="m",

@@ -129,9 +129,12 @@ def run_perch(bird: BirdModel, trajectory, toe_off_time_s: float, *, aero=None,
                          f"{type(trajectory).__name__} has no {missing[0]}", field="trajectory")
     T = finite(toe_off_time_s, "toe_off_time_s")
     t = np.asarray(trajectory.t, dtype=float)
-    if t.size and not t[0] < T <= t[-1] + 1e-9:
-        raise InputError(f"toe-off at {T:g} s is outside the kinematics' span ({t[0]:g} s, "
-                         f"{t[-1]:g} s]; give a time within it", field="toe_off_time_s", value=T)
+    # the samples' grid may stop short of the file's end (a 1 ms grid on a 240 fps file):
+    # a toe-off up to one sample step beyond the last sample is the file's end, not outside
+    step = float(np.max(np.diff(t))) if t.size > 1 else 0.0
+    if t.size and not t[0] < T <= t[-1] + step + 1e-9:
+        raise InputError(f"toe-off at {T:g} s is outside the sampled kinematics' span ({t[0]:g} "
+                         f"s, {t[-1]:g} s]; give a time within it", field="toe_off_time_s", value=T)
     reactions = support_reactions(bird, trajectory, toe_off_time_s=T)
     if aero is not None:
         from ..dynamics.aero import aero_generalised_forces

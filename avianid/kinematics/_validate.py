@@ -39,17 +39,21 @@ def _check_names(names: Sequence[str], what: str = "joint_names") -> tuple[str, 
     return names
 
 
-def _check_time(t: np.ndarray, source: str | None = None, field_name: str = "t") -> None:
-    """Strictly increasing time; the error names the first offending (1-based) row."""
+def _check_time(t: np.ndarray, source: str | None = None, field_name: str = "t", *,
+                what: str = "time", unit: str = " s") -> None:
+    """Strictly increasing time; the error names the first offending (1-based) row (``what``
+    and ``unit``: how the values are named, e.g. frames without a unit)."""
     if t.size >= 2:
         dt = np.diff(t)
         bad = np.flatnonzero(dt <= 0)
         if bad.size:
             i = int(bad[0]) + 1
             kind = "duplicate" if dt[bad[0]] == 0 else "decreasing"
+            a, b = (float(t[i]), float(t[i - 1]))
+            if unit == "":  # counts: 1003, not 1003.0
+                a, b = (int(x) if x.is_integer() else x for x in (a, b))
             raise InputError(
-                f"time must increase strictly; {kind} time {float(t[i])!r} s after "
-                f"{float(t[i - 1])!r} s",
+                f"{what} must increase strictly; {kind} {what} {a!r}{unit} after {b!r}{unit}",
                 source=source, field=field_name, row=i + 1, value=float(t[i]))
 
 

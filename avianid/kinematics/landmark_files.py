@@ -195,10 +195,12 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
                              "'# fps: ...'",
                              source=source, field="fps")
         frames = data[:, frame_col] if frame_col is not None else np.arange(data.shape[0])
+        _check_time(frames, source, labels[frame_col] if frame_col is not None else "frame",
+                    what="frame", unit="")  # in the file's own numbers
         t = frames / fps
     tlabel = labels[frame_col] if frame_col is not None else "frame"
-    _check_time(t, source, tlabel)
     if time_kind == "time":
+        _check_time(t, source, tlabel)
         check_time_unit(t, source, tlabel)
     order = [n for n in LANDMARK_NAMES if n in chosen]
     xy = np.empty((data.shape[0], len(order), 2))
@@ -215,16 +217,24 @@ def read_landmarks(path: str | Path, *, fps: float | None = None,
                              field="min_likelihood")
         filled = _fill_unlikely(xy, data, t, order, chosen, likelihood, labels, min_likelihood,
                                 max_gap_frames, source)
-    unit = (unit or meta.get("unit", "px")).strip()
-    if unit.lower() not in LENGTH_UNITS:
-        raise InputError(f"unknown length unit {unit!r}; give one of {', '.join(LENGTH_UNITS)} "
-                         "(it labels the lengths reported: the angles do not depend on it)",
-                         source=source, field="unit", value=unit)
-    return Landmarks(t, tuple(order), xy, unit=unit.lower(), source=source, filled=filled)
+    given = (unit or meta.get("unit", "px")).strip()
+    unit = _UNIT_ALIASES.get(given.lower().replace(" ", ""), given.lower())
+    if unit not in LENGTH_UNITS:
+        raise InputError(f"unknown length unit {given!r}; give one of {', '.join(LENGTH_UNITS)} "
+                         "(or their names: pixels, millimetres, ...; it labels the lengths "
+                         "reported: the angles do not depend on it)", source=source, field="unit",
+                         value=given)
+    return Landmarks(t, tuple(order), xy, unit=unit, source=source, filled=filled)
 
 
 LENGTH_UNITS = ("px", "mm", "cm", "m")
 """The length units a landmark file may give (``unit``; pixels by default)."""
+_UNIT_ALIASES = {
+    **{k: "px" for k in ("pixel", "pixels", "pix")},
+    **{k: "mm" for k in ("millimetre", "millimetres", "millimeter", "millimeters")},
+    **{k: "cm" for k in ("centimetre", "centimetres", "centimeter", "centimeters")},
+    **{k: "m" for k in ("metre", "metres", "meter", "meters")},
+}
 
 
 def _fill_unlikely(xy, data, t, order, chosen, likelihood, labels, min_likelihood: float,

@@ -95,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"avianid: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("\navianid: sweep interrupted; finished cases are kept, re-run to continue",
+        print("avianid: interrupted (the cases done are kept: the same command resumes)",
               file=sys.stderr)
         return 130
 

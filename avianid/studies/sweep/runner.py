@@ -28,7 +28,7 @@ from ...errors import InputError
 from ..pool_start import pool_start_method
 from .cases import preload, run_case
 from .files import _atomic_write, _locked, read_case, write_table
-from .spec import SweepCase, SweepSpec
+from .spec import SweepCase, SweepSpec, case_identity
 from .worker import exit_with_parent
 
 
@@ -223,7 +223,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, *, workers: int | None = Non
         todo, skipped = [], 0
         for c in spec.cases:
             rec = read_case(out, c.case_id)
-            done = rec is not None and rec.get("params") == c.params and (
+            done = rec is not None and case_identity(rec.get("params")) == case_identity(c.params) and (
                 rec["status"] == "ok" or (rec["status"] == "error" and not retry_failed))
             if done:
                 skipped += 1
@@ -290,11 +290,17 @@ def _check_out_dir(spec: SweepSpec, out: Path) -> None:
                              "--out (a sweep adds its cases to the directory)", source=str(out),
                              field="out")
         return
-    inputs = {os.path.realpath(str(c.params[k])) for c in spec.cases for k in c.input_files
-              if isinstance(c.params.get(k), str)}
-    inputs.add(os.path.realpath(spec.source))
-    others = sorted(p.name for p in out.iterdir()
-                    if p.name not in ("cases", ".lock") and os.path.realpath(p) not in inputs)
+    inputs = [Path(os.path.realpath(str(c.params[k]))) for c in spec.cases for k in c.input_files
+              if isinstance(c.params.get(k), str)]
+    inputs.append(Path(os.path.realpath(spec.source)))
+
+    def ours(p: Path) -> bool:  # the sweep's own files, an input or a folder holding one
+        if p.name in ("cases", ".lock") or (p.name.startswith(".") and p.name.endswith(".tmp")):
+            return True  # (a killed run's temporary file)
+        real = Path(os.path.realpath(p))
+        return any(i == real or i.is_relative_to(real) for i in inputs)
+
+    others = sorted(p.name for p in out.iterdir() if not ours(p))
     if others:
         raise InputError(f"is not empty and holds no sweep (no spec.json; it has "
                          f"{', '.join(others[:3])}{', ...' if len(others) > 3 else ''}): give an "

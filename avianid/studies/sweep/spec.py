@@ -85,16 +85,30 @@ def canonical_json(obj) -> str:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
+IDENTITY_NEUTRAL: dict[str, Any] = {"allow_implausible": False}
+"""Parameters added after sweeps had been written, left out of a case's identity (its id
+and the comparison with a stored record) at these values: the cases of a sweep written
+before they existed keep their ids and resume."""
+
+
+def case_identity(params: Mapping[str, Any] | None) -> dict | None:
+    """``params`` without the :data:`IDENTITY_NEUTRAL` entries at their neutral values."""
+    if params is None:
+        return None
+    return {k: v for k, v in params.items()
+            if not (k in IDENTITY_NEUTRAL and v == IDENTITY_NEUTRAL[k])}
+
+
 def case_id(job: str, params: Mapping[str, Any],
             input_files: Mapping[str, str] | None = None) -> str:
     """Deterministic id of a case: 16 hex digits of SHA-256.
 
     job: "perch" or "ground".
-    params: every parameter of the case (JSON types).
+    params: every parameter of the case (JSON types; :func:`case_identity` of them counts).
     input_files: parameter -> SHA-256 of the file it names, so editing a species or
         kinematics file gives new ids instead of stale results.
     """
-    text = canonical_json({"job": job, "params": dict(params),
+    text = canonical_json({"job": job, "params": case_identity(params),
                            "input_files": dict(input_files or {})})
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
