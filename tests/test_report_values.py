@@ -75,15 +75,41 @@ def test_agreement_counts_are_the_rows_verdicts(reproduced_report, reproduced_st
     assert all(v in (True, False, None) for v in verdicts)
     n_ok, n_no, n_na = verdicts.count(True), verdicts.count(False), verdicts.count(None)
     assert n_ok + n_no + n_na == len(verdicts)
+    n_fit = sum(r["agrees"] is True and r["fitted"] for r in doc["rows"])
     report = (reproduced_report / "REPORT.md").read_text()
-    assert (f"{n_ok} statements agree, {n_no} do not, {n_na} not checkable here "
+    fitted = f"({n_fit} of them targets the reconstructed kinematics were built to meet)"
+    assert (f"{n_ok} statements agree {fitted}, {n_no} do not, {n_na} not checkable here "
             f"(of {len(verdicts)})") in report
-    assert f"{n_ok} of {len(verdicts)} paper statements agree, {n_no} do not" in reproduced_stdout
+    assert (f"{n_ok} of {len(verdicts)} paper statements agree {fitted}, {n_no} do not"
+            in reproduced_stdout)
+    html = (reproduced_report / "REPORT.html").read_text()
+    assert f"{n_ok} statements agree {fitted}, {n_no} do not" in html
+    # the page has what REPORT.md has: every cause and the friction-law section
+    import html as html_lib
+
+    for r in doc["rows"]:
+        assert html_lib.escape(r["cause"]) in html, r["statement"]
+    assert "contact friction laws" in html and "contact friction laws" in report
     # the markdown table says the same verdict as the JSON, row by row
     for r in doc["rows"]:
         line = next(x for x in report.splitlines() if x.startswith(f"| {r['statement']} |"))
         verdict = {True: "yes", False: "**no**", None: "n/a"}[r["agrees"]]
+        verdict += " *fitted*" if r["fitted"] else ""
         assert f" | {verdict} | " in line, (r["statement"], line)
+
+
+def test_every_reconstruction_target_is_a_fitted_row(reproduced_report):
+    """Each target_* key of the bundled trials is claimed by a report statement, and each
+    such statement is a row, marked fitted; no other row is."""
+    from avianid._paths import KINEMATICS_DIR
+    from avianid.studies.report_rows import RECONSTRUCTION_TARGETS
+
+    keys = {line.split(":", 1)[0][2:].strip() for f in KINEMATICS_DIR.glob("*.csv")
+            for line in f.read_text(encoding="utf-8").splitlines() if line.startswith("# target_")}
+    claimed = {k for ks in RECONSTRUCTION_TARGETS.values() for k in ks}
+    assert keys == claimed, (keys - claimed, claimed - keys)
+    rows = json.loads((reproduced_report / "report.json").read_text())["rows"]
+    assert {r["statement"] for r in rows if r["fitted"]} == set(RECONSTRUCTION_TARGETS)
 
 
 def test_perch_rows_are_the_perch_jobs_numbers(rows, perch):

@@ -80,7 +80,7 @@ def test_report_json_equals_the_stored_baseline(reproduced_report):
     for got, want in zip(rows, base, strict=True):
         where = f"{want['section']}: {want['statement']}"
         assert set(got) == set(want), where
-        for key in ("paper", "agrees", "criterion"):
+        for key in ("paper", "agrees", "criterion", "fitted"):
             assert got[key] == want[key], f"{where}: {key}"
         assert _same_toolkit_text(got["toolkit"], want["toolkit"]), (
             f"{where}: toolkit {got['toolkit']!r}, baseline {want['toolkit']!r}")

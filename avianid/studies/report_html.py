@@ -11,6 +11,8 @@ import base64
 import html
 from pathlib import Path
 
+from .report_rows import verdict_summary
+
 _MARK = {True: ("yes", "ok"), False: ("no", "bad"), None: ("n/a", "na")}
 
 _STYLE = """
@@ -24,8 +26,38 @@ figure img { max-width: 520px; border: 1px solid #ddd; }
 """
 
 
+def _markdown_html(lines: list[str]) -> list[str]:
+    """HTML of the report's plain markdown blocks: '## ' headings, '|' tables (the row under
+    the header, '|---|', dropped), paragraphs."""
+    esc = html.escape
+    out: list[str] = []
+    table = False
+    for line in lines:
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if all(set(c) <= set("-:") and c for c in cells):
+                continue
+            if not table:
+                out.append("<table>")
+                table = True
+                out.append("<tr>" + "".join(f"<th>{esc(c)}</th>" for c in cells) + "</tr>")
+                continue
+            out.append("<tr>" + "".join(f"<td>{esc(c)}</td>" for c in cells) + "</tr>")
+            continue
+        if table:
+            out.append("</table>")
+            table = False
+        if line.startswith("## "):
+            out.append(f"<h2>{esc(line[3:])}</h2>")
+        elif line.strip():
+            out.append(f"<p>{esc(line)}</p>")
+    if table:
+        out.append("</table>")
+    return out
+
+
 def report_html(rows, *, root: str | Path, figures: list[str], replays: list[str],
-                timings_s: dict[str, float] | None = None,
+                timings_s: dict[str, float] | None = None, extra_markdown: list[str] = (),
                 title: str = "avianid reproduction of Parslew, Sivalingam & Crowther (2018)"
                 ) -> str:
     """The page.  ``rows``: objects with ``section, statement, paper, toolkit, agrees,
@@ -38,9 +70,10 @@ def report_html(rows, *, root: str | Path, figures: list[str], replays: list[str
            "<p class='note'><b>The bundled kinematics are reconstructions, not measurements.</b>"
            " Rows on those trials test the toolkit's mechanics with such kinematics; they do "
            "not validate the reconstructions as the birds' motion.</p>"]
-    n = {k: sum(r.agrees is k for r in rows) for k in (True, False, None)}
-    out.append(f"<p>{n[True]} statements agree, {n[False]} do not, {n[None]} not checkable "
-               f"here (of {len(rows)}).</p>")
+    out.append("<p>Rows marked <i>fitted</i> state what the reconstructions were built to meet "
+               "(their files' <code>target_*</code> keys): their agreement shows the fit held "
+               "under the toolkit's mechanics, not an independent confirmation.</p>")
+    out.append(f"<p>{esc(verdict_summary(rows))}.</p>")
     section = None
     for r in rows:
         if r.section != section:
@@ -48,13 +81,16 @@ def report_html(rows, *, root: str | Path, figures: list[str], replays: list[str
                 out.append("</table>")
             section = r.section
             out.append(f"<h2>{esc(str(section))}</h2><table><tr><th>statement</th>"
-                       "<th>paper</th><th>avianid</th><th>agrees</th><th>criterion</th></tr>")
+                       "<th>paper</th><th>avianid</th><th>agrees</th><th>criterion</th>"
+                       "<th>cause</th></tr>")
         text, cls = _MARK[r.agrees]
+        fitted = " <i>fitted</i>" if getattr(r, "fitted", False) else ""
         out.append(f"<tr><td>{esc(str(r.statement))}</td><td>{esc(str(r.paper))}</td>"
-                   f"<td>{esc(str(r.toolkit))}</td><td class='{cls}'>{text}</td>"
-                   f"<td>{esc(str(r.criterion))}</td></tr>")
+                   f"<td>{esc(str(r.toolkit))}</td><td class='{cls}'>{text}{fitted}</td>"
+                   f"<td>{esc(str(r.criterion))}</td><td>{esc(str(getattr(r, 'cause', '')))}</td></tr>")
     if section is not None:
         out.append("</table>")
+    out += _markdown_html(list(extra_markdown))
     out.append("<h2>Figures</h2>")
     for rel in figures:
         data = base64.b64encode((root / rel).read_bytes()).decode("ascii")
@@ -73,15 +109,18 @@ def report_html(rows, *, root: str | Path, figures: list[str], replays: list[str
 
 
 def write_report_html(stage: str | Path, rows, files: list[str],
-                      timings_s: dict[str, float] | None = None) -> Path:
+                      timings_s: dict[str, float] | None = None,
+                      extra_markdown: list[str] = ()) -> Path:
     """Write ``stage/REPORT.html`` from the reproduction's rows and its written ``files``
-    (relative paths: ``*.png`` become inline figures, ``replays/*.html`` links)."""
+    (relative paths: ``*.png`` become inline figures, ``replays/*.html`` links);
+    ``extra_markdown``: REPORT.md's further sections (the friction-law table), as lines."""
     stage = Path(stage)
     figures = [f for f in files if f.endswith(".png")]
     replays = [f for f in files if f.startswith("replays/") and f.endswith(".html")]
     path = stage / "REPORT.html"
     path.write_text(report_html(rows, root=stage, figures=figures, replays=replays,
-                                timings_s=timings_s), encoding="utf-8")
+                                timings_s=timings_s, extra_markdown=extra_markdown),
+                    encoding="utf-8")
     return path
 
 

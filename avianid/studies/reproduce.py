@@ -24,7 +24,7 @@ from ..jobs.perch import run_perch
 from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import build_model, load_bird
 from ..simulate import SimulationSettings
-from .report_rows import Reproduction, Row
+from .report_rows import Reproduction, Row, mark_fitted, verdict_summary
 from .reproduce_causes import (
     SENSITIVITY_VARIANTS,
     SLIP_STATEMENT,
@@ -144,7 +144,7 @@ def analytic_rows(rep: Reproduction):
         sim = simulate(model.model, m, 1e6, settings=st)
         t_an = analytic_tipping_time(toy, m)
         t_sim = sim.summary.tipping_time_s or sim.summary.rear_toe_off_time_s
-        out.append(f"{case}: eq. 4 {_fmt(t_an, 4)} s, simulated {_fmt(t_sim, 4)} s")
+        out.append(f"{case}: eq. 4 {_fmt(t_an, 4)} s, simulated {_fmt(t_sim, 4)} s (toy jumper)")
         ok &= t_an is not None and t_sim is not None and abs(t_an - t_sim) < 2e-3
     rep.results["toy_jumper"] = model
     rep.rows.append(Row(sec, "fig. 6: the jumper tips once its CoP passes the front toe",
@@ -310,8 +310,15 @@ def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
             f"firm {_fmt(S['firm'].take_off_time_s, 4)} s, soft {_fmt(S['soft'].take_off_time_s, 4)} s",
             (S["firm"].take_off_time_s or 1e9) < (S["soft"].take_off_time_s or 0), ""),
         Row(sec, "hard: stutters like firm", "stutter",
-            "stutter" if S["hard"].stutter else "no stutter", bool(S["hard"].stutter), ""),
+            (f"{len(S['hard'].stutter_times_s)} stutter(s); firm "
+             f"{len(S['firm'].stutter_times_s)}"), bool(S["hard"].stutter), "stutters at all"),
     ]
+    take_off = {k: S[k].take_off_time_s for k in STIFFNESSES}
+    rep.rows.append(Row(
+        sec, "take-off follows the 5th frame (frames 0.02 s apart)", "<= 0.10 s",
+        ", ".join(f"{k} {_fmt(v, 4)} s" for k, v in take_off.items()),
+        all(v is not None and v <= 0.10 for v in take_off.values()),
+        "every stiffness takes off by t = 0.10 s (the 6th frame)"))
     sp = {k: S[k].take_off_speed_m_s for k in STIFFNESSES}
     an = {k: S[k].take_off_angle_deg for k in STIFFNESSES}
     ok_sp = all(v is not None for v in sp.values())
@@ -487,7 +494,9 @@ def run_reproduction(*, progress: bool = True, workers: int | None = None,
     if workers > 1:
         from .reproduce_parallel import run_parallel
 
-        return run_parallel(bar, STEPS, workers, idle)
+        rep = run_parallel(bar, STEPS, workers, idle)
+        rep.rows = mark_fitted(rep.rows)
+        return rep
     rep = Reproduction()
 
     def timed(label: str, fn, *args, bar_label: str | None = None):
@@ -506,14 +515,12 @@ def run_reproduction(*, progress: bool = True, workers: int | None = None,
     timed("kinematic modulation", modulation_rows, bird, trial)
     timed("joint actuation and articulated foot", compliance_rows)
     timed("friction laws and causes", lambda r: causes_and_friction(r, bird, trial, runs=runs))
+    rep.rows = mark_fitted(rep.rows)
     return rep
 
 
 def report_markdown(rep: Reproduction, *, files: list[str] = ()) -> str:
     """REPORT.md: one row per paper statement, with a note on the reconstructed data."""
-    n_ok = sum(r.agrees is True for r in rep.rows)
-    n_no = sum(r.agrees is False for r in rep.rows)
-    n_na = sum(r.agrees is None for r in rep.rows)
     lines = [
         "# avianid reproduction of Parslew, Sivalingam & Crowther (2018)",
         "",
@@ -522,10 +529,11 @@ def report_markdown(rep: Reproduction, *, files: list[str] = ()) -> str:
         "from the paper's published descriptions to show what it reports (each file lists its "
         "targets and how they were met). Rows on those trials test that the toolkit's "
         "mechanics reproduce the paper's with such kinematics; they do not validate the "
-        "reconstructions as the birds' motion.",
+        "reconstructions as the birds' motion. Rows marked *fitted* state what the "
+        "reconstructions were built to meet (their files' `target_*` keys): their agreement "
+        "shows the fit held under the toolkit's mechanics, not an independent confirmation.",
         "",
-        f"{n_ok} statements agree, {n_no} do not, {n_na} not checkable here "
-        f"(of {len(rep.rows)}).",
+        verdict_summary(rep.rows) + ".",
         "",
     ]
     section = None
@@ -535,7 +543,7 @@ def report_markdown(rep: Reproduction, *, files: list[str] = ()) -> str:
             lines += ["", f"## {section}", "",
                       "| statement | paper | avianid | agrees | criterion | cause |",
                       "|---|---|---|---|---|---|"]
-        mark = {True: "yes", False: "**no**", None: "n/a"}[r.agrees]
+        mark = {True: "yes", False: "**no**", None: "n/a"}[r.agrees] + (" *fitted*" if r.fitted else "")
         lines.append(f"| {r.statement} | {r.paper} | {r.toolkit} | {mark} | {r.criterion} | {r.cause} |")
     if rep.results.get("friction_laws"):
         lines += friction_markdown(rep.results["friction_laws"])

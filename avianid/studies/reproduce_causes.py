@@ -137,7 +137,8 @@ def _closest(changes: dict, expected_deg: float, magnitude_only: bool) -> str:
     name, (da, ds) = min(changes.items(), key=miss)
     ok = miss((name, (da, ds))) <= 3.0 and abs(ds) < 0.01
     listing = "; ".join(f"{k} {a:+.2f} deg, {100 * s:+.2f} %" for k, (a, s) in changes.items())
-    best = f"the paper's {expected_deg:+g} deg is closest to the {name}: {da:+.2f} deg, speed {100 * ds:+.2f} %"
+    paper = f"{abs(expected_deg):g} deg (either sign)" if magnitude_only else f"{expected_deg:+g} deg"
+    best = f"the paper's {paper} is closest to the {name}: {da:+.2f} deg, speed {100 * ds:+.2f} %"
     verdict = ("explained by that definition" if ok else
                "unexplained: no measured definition gives both the paper's angle (within 3 deg) "
                "and speed (< 1 %)")
@@ -210,6 +211,10 @@ def friction_markdown(table: list[dict]) -> list[str]:
 
 
 _OTHER_CAUSES = {
+    "take-off follows the 5th frame (frames 0.02 s apart)":
+        "a reconstruction target it did not meet (the trial file's target_take_off_time_max_s "
+        "says NOT MET): on soft ground the springs keep the toes loaded past 0.10 s, 8 ms "
+        "after firm ground's take-off; the kinematics were fitted to the other targets",
     "aerodynamic forces change the reactions by < 1 %":
         "unexplained: measured with the blade-element model on an assumed planform (the paper's "
         "wing geometry is not published); the change is the model's, not a definition",
@@ -220,8 +225,9 @@ _OTHER_CAUSES = {
     "... because the acceleration reaches -g later":
         "as the row above: the flat-foot prediction moves earlier too ({pred})",
     "... converging as the gains rise (implied)":
-        "the lowest gains are not yet in the converging range: the speed difference rises from "
-        "the first to the second gain and falls at every step after (the row's own numbers)",
+        "the lowest gains are not yet in the converging range: the speed and angle differences "
+        "do not both fall until the third gain, and fall at every step after it (the row's own "
+        "numbers)",
     "cost of the stutter-free compliance in take-off speed and angle":
         "the paper gives no figure: a measurement beyond the paper, nothing to explain",
     "more articulated joints and contact points would alleviate the rocking force peaks":

@@ -19,6 +19,7 @@ from ..jobs.replay import replay_from_reactions, replay_from_simulation
 from ..jobs.tables import ground_columns, perch_columns
 from .report_html import write_report_html
 from .reproduce import Reproduction, report_markdown, run_reproduction
+from .reproduce_causes import friction_markdown
 
 
 def write_reproduction(out: str | Path, *, max_frames: int = 120,
@@ -54,7 +55,9 @@ def write_reproduction(out: str | Path, *, max_frames: int = 120,
                        {"experiment": rep.results["compliance"],
                         "pd_convergence": rep.results["pd_convergence"]}))]
         (stage / "REPORT.md").write_text(report_markdown(rep, files=files), encoding="utf-8")
-        write_report_html(stage, rep.rows, files, rep.timings_s)  # the same, one offline page
+        friction = (friction_markdown(rep.results["friction_laws"])
+                    if rep.results.get("friction_laws") else [])
+        write_report_html(stage, rep.rows, files, rep.timings_s, friction)  # the same, one page
     return rep
 
 

@@ -288,7 +288,7 @@ def plot_planar_tipping(results: Mapping[str, PlanarJumpResult],
         if r.tipping_time is None:
             state = "no tipping"
         else:
-            state = f"tips {r.tipping_direction} at t = {r.tipping_time:.3f} s"
+            state = f"tips {r.tipping_direction} at t = {r.tipping_time:.3f} s (massless-leg model)"
         axes_title(ax, f"{label}\n{state}", fontsize=9)
 
         ax = axes[1, c]
