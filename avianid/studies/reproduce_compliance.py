@@ -86,7 +86,8 @@ def compliance_rows(rep: Reproduction, pd: dict | None = None, doc: dict | None 
     """Beyond the paper: PD and series-elastic joints, articulated foot, on
     the bundled guinea fowl trial, firm ground (adaptive integrator).  ``pd`` / ``doc``:
     :func:`compliance_pd` / :func:`compliance_experiment` if already run (in parallel)."""
-    sec = "beyond the paper: joint actuation and an articulated foot (sec. 3, 4.1, 5), guinea fowl, firm"
+    sec = ("beyond the paper: joint actuation and an articulated foot (sec. 3, 4.1, 5), guinea fowl, "
+           "firm, adaptive integrator, peaks over the 0.1 ms output samples")
     pd = compliance_pd() if pd is None else pd
     doc = compliance_experiment() if doc is None else doc
     rep.results["pd_convergence"] = pd

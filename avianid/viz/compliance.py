@@ -53,8 +53,11 @@ def plot_joint_compliance(doc: dict, path: str | Path | None = None) -> Figure:
             (axs[1, 0], "take_off_angle_change_deg", 0.0, "C4", "angle", f"angle [deg], {variant}"),
         )
         for ax, key, offset, color, gid, label in series:
+            # the overall peak often is the post-touch-down one: drawn larger and hollow
+            # under it, so both stay visible where they coincide
+            big = dict(markersize=10, markerfacecolor="none", lw=2.5) if gid == "peak" else {}
             ax.plot(k, _column(joints, key) + offset, marker=marker, ls=ls, color=color,
-                    gid=f"{gid}:{variant}", label=label)
+                    gid=f"{gid}:{variant}", label=label, **big)
 
     ax = axs[0, 0]
     ax.axhline(float(rigid["stutter"]), ls=":", color="k", gid="stutter:rigid", label="rigid model")
@@ -90,6 +93,7 @@ def plot_joint_compliance(doc: dict, path: str | Path | None = None) -> Figure:
     ax.axhline(1.0, ls=":", color="0.5")
     ax.set_xscale("log")
     ax.set_xlabel("foot-joint stiffness [N m/rad]")
+    ax.set_ylabel("ratio to the rigid foot (stutter: 0 / 1)")
     axes_title(ax, "articulated foot (kinematic leg)")
     ax.legend(fontsize=8)
     if path is not None:
