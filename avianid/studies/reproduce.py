@@ -233,16 +233,18 @@ def _cop_fraction(r: GroundResult, t_max: float):
     return s.t[k], (s.cop_x[k] - xa) / (xc - xa)
 
 
-def _rocks_front_rear_front(u: np.ndarray) -> bool:
-    state = 0
-    for x in u[np.isfinite(u)]:
-        if state in (0, 2) and x > 0.7:
+def _rocks_front_rear_front(u: np.ndarray, t: np.ndarray) -> tuple[bool, list[float]]:
+    """(whether the CoP fraction u at times t [s] goes > 0.7, < 0.3, > 0.7 in turn, the
+    times each phase is first reached)."""
+    state, when = 0, []
+    ok = np.isfinite(u)
+    for x, tt in zip(u[ok], t[ok], strict=True):
+        if (state in (0, 2) and x > 0.7) or (state == 1 and x < 0.3):
             state += 1
-        elif state == 1 and x < 0.3:
-            state = 2
+            when.append(float(tt))
         if state == 3:
-            return True
-    return False
+            break
+    return state == 3, when
 
 
 def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
@@ -257,7 +259,8 @@ def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
            f"RK4 1e-5 s, T = {_fmt(T)} s")
     soft, firm = runs["soft"], runs["firm"]
     t3, u_soft = _cop_fraction(soft, 2 * FRAME_GF_S)
-    _, u_firm = _cop_fraction(firm, 2 * FRAME_GF_S + 0.01)
+    t_firm, u_firm = _cop_fraction(firm, 2 * FRAME_GF_S + 0.01)
+    rocks, rock_times = _rocks_front_rear_front(u_firm, t_firm)
 
     def cop_at(r, t):
         s = r.simulation
@@ -280,8 +283,11 @@ def guinea_fowl_rows(rep: Reproduction, integrator: str = "rk4"):
         Row(sec, "soft: no stutter (narrowly)", "no stutter",
             "stutter" if S["soft"].stutter else "no stutter", not S["soft"].stutter, ""),
         Row(sec, "firm: CoP rocks front -> rear -> front toe in the first 3 frames",
-            "front, rear, front", "yes" if _rocks_front_rear_front(u_firm) else "no",
-            _rocks_front_rear_front(u_firm), "CoP > 0.7, < 0.3, > 0.7 in turn, t <= 0.05 s"),
+            "front, rear, front",
+            ("front, rear, front at t = " + ", ".join(f"{x:.4f}" for x in rock_times) + " s"
+             if rocks else "no") + "; at the frames themselves CoP at "
+            + ", ".join(f"{cop_at(firm, k * FRAME_GF_S):.2f}" for k in range(3)),
+            rocks, "CoP > 0.7, < 0.3, > 0.7 in turn, any time t <= 0.05 s (between the frames)"),
     ]
     st_f = S["firm"].stutter_times_s
     ay = firm.simulation.com_acceleration[:, 1]
