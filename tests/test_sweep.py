@@ -574,3 +574,23 @@ def test_a_parameter_added_later_leaves_older_case_ids_alone():
     assert case_id("ground", {**params, "allow_implausible": False}) == case_id("ground", params)
     assert case_id("ground", {**params, "allow_implausible": True}) != case_id("ground", params)
     assert case_identity({**params, "allow_implausible": False}) == case_identity(params)
+
+
+def test_perch_wings_default_by_the_data_as_the_perch_command(tmp_path):
+    """Without a wings key a perch case has wings exactly when its kinematics have wing
+    motion: the bundled dove trial gets them (the same case id as wings = true, as before),
+    a file without wing motion does not (it was refused, asking for wings = false)."""
+    from avianid._paths import KINEMATICS_DIR
+
+    dove = KINEMATICS_DIR / "diamond_dove_perch.csv"
+    by_data = sweep.load_spec(write(tmp_path / "a.toml", 'job = "perch"\n[grid]\nn_samples = [50]\n'))
+    explicit = sweep.load_spec(write(tmp_path / "b.toml",
+                                     'job = "perch"\n[base]\nwings = true\n[grid]\nn_samples = [50]\n'))
+    assert by_data.cases[0].params["wings"] is True
+    assert by_data.cases[0].case_id == explicit.cases[0].case_id
+    wingless = tmp_path / "wingless.csv"
+    wingless.write_text("".join(line for line in dove.read_text(encoding="utf-8").splitlines(True)
+                                if "x_wing" not in line), encoding="utf-8")
+    spec = sweep.load_spec(write(tmp_path / "c.toml", f'job = "perch"\n[base]\nkinematics = '
+                                 f'"{wingless}"\n[grid]\nn_samples = [50]\n'))
+    assert spec.cases[0].params["wings"] is False

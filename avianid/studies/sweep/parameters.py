@@ -194,8 +194,9 @@ _PARAMETER_LIST = (
               positive=True),
     Parameter("n_samples", "int", ("perch",), "samples of the trial for inverse dynamics",
               default=201, low=8, high=1_000_000),
-    Parameter("wings", "bool", _BOTH, "model the two three-segment wings",
-              default={"perch": True, "ground": False}),
+    Parameter("wings", "bool", _BOTH, "model the two three-segment wings (perch default: "
+              "by the data, wings exactly when the kinematics have wing motion)",
+              default={"perch": None, "ground": False}),
     Parameter("massive_legs", "bool", _BOTH,
               "leg segments carry the species' leg masses (else massless)", default=False),
     Parameter("slenderness", "float", _BOTH,

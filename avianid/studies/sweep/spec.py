@@ -191,6 +191,22 @@ SWEEP_INTEGRATOR = "adaptive"
 for the paper's kinematic model: :meth:`avianid.jobs.ground.GroundOptions.resolved_integrator`)."""
 
 
+def _resolve_wings(points: list[dict]) -> None:
+    """A case that leaves ``wings`` unset (None, the perch default) has wings exactly when
+    its kinematics have wing motion, as the perch command decides (the synthetic
+    kinematics have it)."""
+    from ...kinematics.trials import load_trial
+
+    has: dict[str, bool] = {}
+    for params in points:
+        if params.get("wings") is not None:
+            continue
+        kin = params["kinematics"]
+        if kin not in has:
+            has[kin] = kin == SYNTHETIC or load_trial(kinematics_file(kin), wings=True).has_wings
+        params["wings"] = has[kin]
+
+
 def _resolve_integrators(job: str, points: list[dict]) -> None:
     """Fill in :data:`SWEEP_INTEGRATOR` where a ground case leaves ``integrator`` unset."""
     if job != "ground":
@@ -374,6 +390,7 @@ def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
              for entries, _ in listed for _ in product(*grid.values())]
     _resolve_species(points, given, source)
     _resolve_integrators(job, points)
+    _resolve_wings(points)
     # Defaults that name files (the bundled trial) must exist too, before anything runs;
     # the files' contents enter the case ids.
     files = [p for p in accepted.values() if p.kind in ("species", "kinematics")]
