@@ -211,6 +211,15 @@ def plot_toe_off_1d(results: Jump1DResult | SpringJumpResult
 # ====================================================================== fig. 6
 
 
+def _case_title(label: str) -> str:
+    """'c_45deg_nose_up' -> '(c) 45 deg, nose up': fig. 6's case keys as a reader's title."""
+    head, _, rest = label.partition("_")
+    if len(head) != 1 or not rest:
+        return label
+    words = rest.replace("deg", " deg").replace("_", " ").replace("  ", " ").strip()
+    return f"({head}) " + words.replace(" deg ", " deg, ")
+
+
 def plot_planar_tipping(results: Mapping[str, PlanarJumpResult],
                         jumpers: Mapping[str, PlanarJumper], *, n_frames: int = 5,
                         path: PathLike | None = None) -> Figure:
@@ -289,7 +298,7 @@ def plot_planar_tipping(results: Mapping[str, PlanarJumpResult],
             state = "no tipping"
         else:
             state = f"tips {r.tipping_direction} at t = {r.tipping_time:.3f} s (massless-leg model)"
-        axes_title(ax, f"{label}\n{state}", fontsize=9)
+        axes_title(ax, f"{_case_title(label)}\n{state}", fontsize=9)
 
         ax = axes[1, c]
         ax.axhline(0.0, color="k", linestyle="--", linewidth=1.0)
