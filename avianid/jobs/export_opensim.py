@@ -79,6 +79,10 @@ class ExportedMotion:
     source: str
     loads: MotTable | None = None
     load_bodies: dict[str, str] | None = None
+    step_s: float | None = None
+    """The grid step [s] the coordinates (and loads) are on."""
+    load_impulse_change: dict[str, float] | None = None
+    """With loads: :func:`load_impulse_change` of them."""
 
 
 def _grid(t0: float, t1: float, step_s: float) -> np.ndarray:
@@ -185,9 +189,10 @@ def load_impulse_change(loaded, keep, loads: MotTable) -> dict[str, float]:
     integral of |F| over time, both by the trapezoidal rule)."""
     cols = loaded.columns
     t = np.asarray(cols["t_s"], dtype=float)[keep]
+    toes = _toe_names(cols)
     out = {}
     for k in ("x", "y"):
-        stored = sum(np.asarray(cols[f"{c}_f{k}_n"], dtype=float)[keep] for c in _toe_names(cols))
+        stored = sum(np.asarray(cols[f"{c}_f{k}_n"], dtype=float)[keep] for c in toes)
         exported = sum(loads.values[:, i] for i, label in enumerate(loads.labels)
                        if label.endswith(f"_force_v{k}"))
         scale = float(np.trapezoid(np.abs(stored), t))
@@ -209,14 +214,16 @@ def result_motion(loaded, t_step_s: float | None = DEFAULT_STEP_S) -> ExportedMo
         traj = _perch_reevaluated(loaded, bird, t_st, q_st, t)
         if traj is not None:
             return ExportedMotion(traj, "kinematics file re-evaluated: "
-                                  f"{loaded.info.get('kinematics')}")
+                                  f"{loaded.info.get('kinematics')}", step_s=t_step_s)
     traj = _spline(t_st, q_st, t, names)
     how = "timeseries.csv coordinates, cubic spline"
     if loaded.job != "ground":
-        return ExportedMotion(traj, how)
+        return ExportedMotion(traj, how, step_s=t_step_s)
     loads, bodies = _ground_loads(loaded, build_robot(bird.morphology, bird.variant), t, keep,
                                   source)
-    return ExportedMotion(traj, how + "; toe forces linearly interpolated", loads, bodies)
+    return ExportedMotion(traj, how + "; toe forces linearly interpolated", loads, bodies,
+                          step_s=t_step_s,
+                          load_impulse_change=load_impulse_change(loaded, keep, loads))
 
 
 def _doc(child_tag: str, name: str) -> tuple[ET.Element, ET.Element]:
@@ -303,8 +310,6 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
                              "result: give another --out", source=str(out), field="--out")
         loaded = load_result(result_dir)
         bird = loaded.bird
-        t_stored, _, keep, _ = _stored(loaded, bird, str(loaded.path))
-        step_s = sampling_step(t_stored) if step_s is None else step_s
         motion = result_motion(loaded, step_s)
     else:
         bird = job_bird(species, model or ModelOptions(), species_dirs=tuple(species_dirs))
@@ -338,12 +343,12 @@ def export_opensim(out: str | Path, *, result_dir: str | Path | None = None,
             "coordinates": list(ROOT_COORDINATES + bird.joint_names)}
     if motion is not None:
         t = motion.coordinates.t
-        info.update({"result_job": loaded.job, "step_s": step_s, "rows": int(t.size),
+        info.update({"result_job": loaded.job, "step_s": motion.step_s, "rows": int(t.size),
                      "t_start_s": float(t[0]), "t_end_s": float(t[-1]),
                      "coordinates_source": motion.source, "inverse_dynamics_output": id_output})
         warnings = []
-        if motion.loads is not None:
-            change = load_impulse_change(loaded, keep, motion.loads)
+        change = motion.load_impulse_change
+        if change is not None:
             info["load_impulse_change"] = change
             worst = max(change, key=change.get)
             if change[worst] > LOAD_IMPULSE_WARNING:
