@@ -41,18 +41,16 @@ def _cmd_bench(args) -> int:
 def _cmd_reproduce(args) -> int:
     import time
 
+    from ..studies.report_rows import FITTED_NOTE, verdict_counts
     from ..studies.reproduce_files import write_reproduction
 
     output(args, "--out", directory=True)
     t0 = time.perf_counter()
     rep = write_reproduction(args.out, max_frames=args.max_frames, progress=not args.quiet,
                              force=args.force)
-    n_ok = sum(r.agrees is True for r in rep.rows)
-    n_fit = sum(r.agrees is True and r.fitted for r in rep.rows)
-    n_no = sum(r.agrees is False for r in rep.rows)
-    print(f"avianid reproduce: {n_ok} of {len(rep.rows)} paper statements agree ({n_fit} of them "
-          f"targets the reconstructed kinematics were built to meet), {n_no} do not; "
-          f"{time.perf_counter() - t0:.1f} s")
+    n = verdict_counts(rep.rows)
+    print(f"avianid reproduce: {n['agree']} of {n['rows']} paper statements agree ({n['fitted']} "
+          f"{FITTED_NOTE}), {n['disagree']} do not; {time.perf_counter() - t0:.1f} s")
     print(f"  wrote {args.out}/REPORT.md, REPORT.html, figures/, csv/, replays/")
     return 0
 

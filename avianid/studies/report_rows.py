@@ -19,16 +19,17 @@ class Row:
     agrees: bool | None
     criterion: str = ""
     cause: str = ""
-    fitted: bool = False
+    fitted: bool = field(default=False, init=False)
     """The statement is one the bundled reconstructed kinematics were built to meet (a
     ``target_*`` key of the trial file, :data:`RECONSTRUCTION_TARGETS`): its agreement shows
-    the fit held, not an independent confirmation."""
+    the fit held, not an independent confirmation.  Derived from the statement."""
 
     def __post_init__(self) -> None:
         # a verdict computed with numpy is a numpy bool, which `is True` does not match:
         # store a plain bool so that every count of the report sees it
         if self.agrees is not None:
             object.__setattr__(self, "agrees", bool(self.agrees))
+        object.__setattr__(self, "fitted", self.statement in RECONSTRUCTION_TARGETS)
 
 
 @dataclass
@@ -86,19 +87,20 @@ RECONSTRUCTION_TARGETS: dict[str, tuple[str, ...]] = {
 ``target_*`` keys that encode them (every key of the bundled files is claimed here)."""
 
 
-def mark_fitted(rows: list[Row]) -> list[Row]:
-    """``rows`` with ``fitted`` set on the statements of :data:`RECONSTRUCTION_TARGETS`."""
-    from dataclasses import replace
+def verdict_counts(rows) -> dict[str, int]:
+    """{"agree", "fitted" (of those agreeing), "disagree", "not_checkable", "rows"}."""
+    return {"agree": sum(r.agrees is True for r in rows),
+            "fitted": sum(r.agrees is True and bool(getattr(r, "fitted", False)) for r in rows),
+            "disagree": sum(r.agrees is False for r in rows),
+            "not_checkable": sum(r.agrees is None for r in rows), "rows": len(rows)}
 
-    return [replace(r, fitted=r.statement in RECONSTRUCTION_TARGETS) for r in rows]
+
+FITTED_NOTE = "of them targets the reconstructed kinematics were built to meet"
 
 
 def verdict_summary(rows) -> str:
-    """'39 statements agree (21 of them fitted: ...), 11 do not, 1 not checkable here (of
-    51)': the counts every form of the report (and the command's line) gives."""
-    ok = [r for r in rows if r.agrees is True]
-    n_fit = sum(bool(getattr(r, "fitted", False)) for r in ok)
-    n_no = sum(r.agrees is False for r in rows)
-    n_na = sum(r.agrees is None for r in rows)
-    return (f"{len(ok)} statements agree ({n_fit} of them targets the reconstructed kinematics "
-            f"were built to meet), {n_no} do not, {n_na} not checkable here (of {len(rows)})")
+    """'39 statements agree (22 of them targets ...), 11 do not, 1 not checkable here (of
+    51)': the counts every form of the report gives (:func:`verdict_counts`)."""
+    n = verdict_counts(rows)
+    return (f"{n['agree']} statements agree ({n['fitted']} {FITTED_NOTE}), {n['disagree']} do "
+            f"not, {n['not_checkable']} not checkable here (of {n['rows']})")

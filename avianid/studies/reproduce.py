@@ -24,7 +24,7 @@ from ..jobs.perch import run_perch
 from ..kinematics.trials import DEFAULT_TRIALS, load_trial
 from ..model.bird import build_model, load_bird
 from ..simulate import SimulationSettings
-from .report_rows import Reproduction, Row, mark_fitted, verdict_summary
+from .report_rows import Reproduction, Row, verdict_summary
 from .reproduce_causes import (
     SENSITIVITY_VARIANTS,
     SLIP_STATEMENT,
@@ -500,9 +500,7 @@ def run_reproduction(*, progress: bool = True, workers: int | None = None,
     if workers > 1:
         from .reproduce_parallel import run_parallel
 
-        rep = run_parallel(bar, STEPS, workers, idle)
-        rep.rows = mark_fitted(rep.rows)
-        return rep
+        return run_parallel(bar, STEPS, workers, idle)
     rep = Reproduction()
 
     def timed(label: str, fn, *args, bar_label: str | None = None):
@@ -521,7 +519,6 @@ def run_reproduction(*, progress: bool = True, workers: int | None = None,
     timed("kinematic modulation", modulation_rows, bird, trial)
     timed("joint actuation and articulated foot", compliance_rows)
     timed("friction laws and causes", lambda r: causes_and_friction(r, bird, trial, runs=runs))
-    rep.rows = mark_fitted(rep.rows)
     return rep
 
 
