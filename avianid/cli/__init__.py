@@ -52,7 +52,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"avianid: error: {where}{err.strerror or err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # Ctrl-C: outputs are staged, so nothing half-written is left
-        resume = " (the cases done are kept: the same command resumes)" if args.command == "sweep" else ""
+        resume = ""
+        if args.command == "sweep":
+            from ..studies.sweep.cli import INTERRUPTED_NOTE as resume
         print(f"avianid: interrupted{resume}", file=sys.stderr)
         return 130
 

@@ -50,8 +50,6 @@ RESULT_FORMAT_VERSION = 1
 _PAUSE_ENV = "AVIANID_TEST_PAUSE_AT"
 
 
-
-
 def _test_pause(point: str) -> None:
     """Test hook: with ``AVIANID_TEST_PAUSE_AT=point[,point...]`` say so on stderr and sleep,
     so that a test can kill the process at exactly this point of writing an output."""

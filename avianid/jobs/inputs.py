@@ -50,8 +50,6 @@ class ModelOptions(ModelVariant):
     def __post_init__(self) -> None:
         if self.foot not in FOOT_MODELS:
             raise UnknownNameError("foot model", str(self.foot), FOOT_MODELS)
-        if self.wings is not None:  # None: decided by the data
-            object.__setattr__(self, "wings", flag(self.wings, "wings"))
         object.__setattr__(self, "allow_implausible",
                            flag(self.allow_implausible, "allow_implausible"))
         finite(self.cog_shift_m, "--cog-shift (cog_shift_m)")

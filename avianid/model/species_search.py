@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import os
 import re
-import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,11 +25,6 @@ from pathlib import Path
 from .._paths import SPECIES_DIR
 from ..errors import InputError, MorphologyError
 from .morphology import read_species_toml, species_names
-
-if sys.version_info >= (3, 11):
-    pass
-else:  # pragma: no cover
-    pass
 
 SPECIES_PATH_ENV = "AVIANID_SPECIES_PATH"
 """Environment variable: more species directories, separated by ``os.pathsep``."""

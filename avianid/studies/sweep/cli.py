@@ -80,6 +80,10 @@ def run_from_args(args) -> int:
                       retry_failed=args.retry_failed, quiet=args.quiet, json_output=args.json)
 
 
+INTERRUPTED_NOTE = " (the cases done are kept: the same command resumes)"
+"""What an interrupted sweep says after 'interrupted' (both entry points)."""
+
+
 def main(argv: list[str] | None = None) -> int:
     import argparse
 
@@ -95,8 +99,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"avianid: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("avianid: interrupted (the cases done are kept: the same command resumes)",
-              file=sys.stderr)
+        print(f"avianid: interrupted{INTERRUPTED_NOTE}", file=sys.stderr)
         return 130
 
 
