@@ -126,15 +126,22 @@ def _file_digest(path: Path) -> str:
     return hashlib.sha256(read_bytes(path, what="input file")).hexdigest()
 
 
-def _check_wing_columns(cases, source: str) -> None:
-    """A model with wings needs wing kinematics (wing columns, or the x_wing_* parameters
-    of the sinusoidal wing model): check each kinematics file once, now."""
+def _has_wing_motion(name: str, known: dict[str, bool]) -> bool:
+    """Whether the kinematics ``name`` have wing motion (wing columns, or the x_wing_*
+    parameters of the sinusoidal wing model; the synthetic kinematics do), each file read
+    once into ``known``."""
     from ...kinematics.trials import load_trial
 
+    if name not in known:
+        known[name] = name == SYNTHETIC or load_trial(kinematics_file(name), wings=True).has_wings
+    return known[name]
+
+
+def _check_wing_columns(cases, source: str, known: dict[str, bool]) -> None:
+    """A model with wings needs wing kinematics: check each kinematics file once, now
+    (``known``: :func:`_has_wing_motion`'s answers so far)."""
     for name in sorted({c.params["kinematics"] for c in cases if c.params["wings"]}):
-        if name == SYNTHETIC:
-            continue
-        if not load_trial(kinematics_file(name), wings=True).has_wings:
+        if not _has_wing_motion(name, known):
             raise InputError(f"the kinematics {name!r} have no wing motion (no wing columns, "
                              "no x_wing_* parameters), so the model cannot have wings; set "
                              "wings = false", source=source, field="wings", value=True)
@@ -191,20 +198,12 @@ SWEEP_INTEGRATOR = "adaptive"
 for the paper's kinematic model: :meth:`avianid.jobs.ground.GroundOptions.resolved_integrator`)."""
 
 
-def _resolve_wings(points: list[dict]) -> None:
+def _resolve_wings(points: list[dict], known: dict[str, bool]) -> None:
     """A case that leaves ``wings`` unset (None, the perch default) has wings exactly when
-    its kinematics have wing motion, as the perch command decides (the synthetic
-    kinematics have it)."""
-    from ...kinematics.trials import load_trial
-
-    has: dict[str, bool] = {}
+    its kinematics have wing motion, as the perch command decides (:func:`_has_wing_motion`)."""
     for params in points:
-        if params.get("wings") is not None:
-            continue
-        kin = params["kinematics"]
-        if kin not in has:
-            has[kin] = kin == SYNTHETIC or load_trial(kinematics_file(kin), wings=True).has_wings
-        params["wings"] = has[kin]
+        if params.get("wings") is None:
+            params["wings"] = _has_wing_motion(params["kinematics"], known)
 
 
 def _resolve_integrators(job: str, points: list[dict]) -> None:
@@ -390,7 +389,8 @@ def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
              for entries, _ in listed for _ in product(*grid.values())]
     _resolve_species(points, given, source)
     _resolve_integrators(job, points)
-    _resolve_wings(points)
+    wing_motion: dict[str, bool] = {}
+    _resolve_wings(points, wing_motion)
     # Defaults that name files (the bundled trial) must exist too, before anything runs;
     # the files' contents enter the case ids.
     files = [p for p in accepted.values() if p.kind in ("species", "kinematics")]
@@ -414,7 +414,7 @@ def spec_from_dict(doc: Mapping[str, Any], *, source: str = "<spec>",
         seen[cid] = len(cases)
         cases.append(SweepCase(index=len(cases), params=params, case_id=cid, label=label,
                                input_files=used))
-    _check_wing_columns(cases, source)
+    _check_wing_columns(cases, source, wing_motion)
     _check_cutoffs(cases, source)
     for c in cases:
         if c.params.get("aerodynamics") and not c.params.get("wings"):
