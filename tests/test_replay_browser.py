@@ -252,7 +252,7 @@ def test_report_html_opens_offline_with_its_figures_drawn(tmp_path):
     fig.savefig(tmp_path / "figures" / "fig.png")
     plt.close(fig)
     fields = Row.__dataclass_fields__
-    base = {k: "x" for k in fields}
+    base = {k: "x" for k, f in fields.items() if f.init}  # fitted is derived
     rows = [Row(**{**base, "section": "perch", "statement": "peak F_y/mg", "agrees": True}),
             Row(**{**base, "section": "ground", "statement": "toe-off", "agrees": False})]
     page = write_report_html(tmp_path, rows, ["figures/fig.png", "replays/a.html"])
