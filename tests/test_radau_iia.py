@@ -103,6 +103,12 @@ def test_dense_output_is_the_collocation_polynomial():
     assert abs(d(s.t_old)[0] - s.y_old[0]) < 1e-15 and abs(d(s.t)[0] - s.y[0]) < 1e-15
     for t in np.linspace(s.t_old, s.t, 7):
         assert abs(d(t)[0] - math.sin(t)) < 1e-9
+    # the output samples of a step, all at once: the same polynomial
+    times = np.linspace(s.t_old, s.t, 7)
+    many = s.dense_states(times)
+    assert many.shape == (7, 1)
+    np.testing.assert_allclose(many[:, 0], [d(t)[0] for t in times], rtol=0, atol=1e-16)
+    np.testing.assert_allclose(many[:, 0], np.sin(times), rtol=0, atol=1e-9)
 
 
 def _bouncing(locate_on: bool):

@@ -16,6 +16,7 @@ from .events_root import switch_parameters
 from .monitor import start_run
 from .multibody import _Dynamic
 from .multibody_jacobian import analytic_jacobian
+from .planar_centroidal import planar_centroidal, planar_tree
 from .result import assemble_result, ground_wrench
 
 
@@ -160,6 +161,34 @@ class _MultibodyRun:
         rate = pin.getFrameVelocity(m, d, dyn.body_id, pin.LOCAL_WORLD_ALIGNED).angular[2]
         return com, vcom, math.atan2(R[1, 0], R[0, 0]), float(rate)
 
+    def _kinematics_all(self, Q: np.ndarray, V: np.ndarray):
+        """(CoM positions (n, 2), CoM velocities (n, 2), body pitch (n,)) at the states
+        (Q, V) (n, nv): for a planar tree all at once from planar kinematics
+        (:func:`avianid.simulate.planar_centroidal.planar_centroidal`, the root at rest,
+        then moved by the root's state: G = r + R(theta) c, G' = r' + omega z x R c + R c'),
+        else sample by sample (:meth:`_kinematics_at`)."""
+        dyn = self.engine
+        n = len(Q)
+        frames = [] if dyn.body_id is None else [dyn.body_id]
+        tree = planar_tree(dyn.model, frames)
+        if tree is None:
+            com, com_v, body = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
+            for k in range(n):
+                com[k], com_v[k], body[k], _ = self._kinematics_at(Q[k], V[k])
+            return com, com_v, body
+        P, fr = planar_centroidal(tree, Q[:, 3:], V[:, 3:], np.zeros_like(Q[:, 3:]))
+        th, w = Q[:, 2], V[:, 2]
+        C, S = np.cos(th), np.sin(th)
+        cx = C * P[:, 0] - S * P[:, 1]
+        cy = S * P[:, 0] + C * P[:, 1]
+        com = np.stack((Q[:, 0] + cx, Q[:, 1] + cy), axis=1)
+        com_v = np.stack((V[:, 0] - w * cy + C * P[:, 2] - S * P[:, 3],
+                          V[:, 1] + w * cx + S * P[:, 2] + C * P[:, 3]), axis=1)
+        if dyn.body_id is None:
+            return com, com_v, np.full(n, math.nan)
+        a = th + fr[:, 0, 4]
+        return com, com_v, np.arctan2(np.sin(a), np.cos(a))
+
     def _samples(self, S, QR, VR, AR):
         """(q, v, root accelerations, contact positions (n, nc, 2), contact forces, joint
         torques, external force) at the output states S (n, 2 nv) with the motion's
@@ -225,17 +254,12 @@ class _MultibodyRun:
         S = np.array(self.mon.out_s, dtype=float).reshape(-1, 2 * nv)
         keep = np.concatenate([[True], np.diff(t_out) > 0])
         t_out, S = t_out[keep], S[keep]
-        n = len(t_out)
         QR, VR, AR = dyn.reference(t_out)
         if self.vectorised_output:
             q_all, v_all, root_acc, pos, force, torque, external = self._samples_at_once(S, QR, VR, AR)
         else:
             q_all, v_all, root_acc, pos, force, torque, external = self._samples(S, QR, VR, AR)
-        com = np.empty((n, 2))
-        com_v = np.empty((n, 2))
-        body = np.empty(n)
-        for k in range(n):
-            com[k], com_v[k], body[k], _ = self._kinematics_at(q_all[k], v_all[k])
+        com, com_v, body = self._kinematics_all(q_all, v_all)
         grf, moment, cop, ang = ground_wrench(pos, force, dyn.mass, self.settings.min_force_over_weight)
         com_a = (grf + external) / dyn.mass + np.array([0.0, -G])
         series = dict(

@@ -216,11 +216,16 @@ def radau(run, t0: float, t1: float, s0: np.ndarray) -> None:
                 f, auxb = with_aux(tb, sb)
                 restart = True
             if i_out < n_out and out_grid[i_out] <= tb:
-                dense = dense or solver.dense_output()
-                while i_out < n_out and out_grid[i_out] <= tb:
-                    mon.out_t.append(float(out_grid[i_out]))
-                    mon.out_s.append(sb.copy() if out_grid[i_out] >= tb else dense(out_grid[i_out]))
-                    i_out += 1
+                # this step's samples on its polynomial, all at once (the last one, if at
+                # the step's end, its state)
+                j = int(np.searchsorted(out_grid, tb, side="right"))
+                times = out_grid[i_out:j]
+                rows = list(solver.dense_states(times))
+                if times[-1] >= tb:
+                    rows[-1] = sb.copy()
+                mon.out_t.extend(times.tolist())
+                mon.out_s.extend(rows)
+                i_out = j
             new_loaded = loaded_mask(auxb)
             if new_loaded != loaded:
                 record_transition(run, tb, sb, auxb)

@@ -327,6 +327,11 @@ class RadauIIA:
         P = th[:, None] ** np.arange(1, 4)  # (m, 3)
         return y0 + P @ Q
 
+    def dense_states(self, times: np.ndarray) -> np.ndarray:
+        """The last step's collocation polynomial at ``times`` (m,): the states (m, n)."""
+        return self._poly(self.Q, (np.asarray(times, dtype=float) - self.t_old) / (self.t - self.t_old),
+                          self.y_old)
+
     def dense_output(self) -> Callable[[float], np.ndarray]:
         """The last step's collocation polynomial as a function of time."""
         Q, y0, t0, h = self.Q, self.y_old, self.t_old, self.t - self.t_old
