@@ -574,6 +574,13 @@ def test_a_parameter_added_later_leaves_older_case_ids_alone():
     assert case_id("ground", {**params, "allow_implausible": False}) == case_id("ground", params)
     assert case_id("ground", {**params, "allow_implausible": True}) != case_id("ground", params)
     assert case_identity({**params, "allow_implausible": False}) == case_identity(params)
+    # likewise the friction damper at the paper's value, and every such key at its default
+    assert case_id("ground", {**params, "tangential_damping": 1000.0}) == case_id("ground", params)
+    assert case_id("ground", {**params, "tangential_damping": 500.0}) != case_id("ground", params)
+    from avianid.studies.sweep import PARAMETERS
+    from avianid.studies.sweep.spec import IDENTITY_NEUTRAL
+
+    assert {k: PARAMETERS[k].default for k in IDENTITY_NEUTRAL} == IDENTITY_NEUTRAL
 
 
 def test_perch_wings_default_by_the_data_as_the_perch_command(tmp_path):

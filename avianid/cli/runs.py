@@ -11,6 +11,7 @@ from ._common import FORCE_HELP, NON_NEGATIVE, POSITIVE, figures, number, output
 OPTION_OF_FIELD = {"joint_stiffness": "--joint-stiffness", "joint_damping": "--joint-damping",
                    "actuation": "--actuation", "foot_stiffness": "--foot-stiffness",
                    "foot_damping": "--foot-damping", "mu": "--mu", "friction": "--friction",
+                   "tangential_damping": "--tangential-damping",
                    "aero": "--aero", "wings": "--wings",
                    "species_dirs": "--species-dir", "dt_s": "--dt", "sample_step_s": "--sample-step"}
 # fields that also name a kinematics file's metadata key: mapped only when no file is named
@@ -145,7 +146,7 @@ def ground_options(args, stiffness=None):
                          feedforward=bool(args.feedforward), foot_stiffness=args.foot_stiffness,
                          foot_damping=args.foot_damping, aero=bool(args.aero),
                          friction=getattr(args, "friction", "paper"), mu=getattr(args, "mu", 1.0),
-                         **_data_options(args))
+                         tangential_damping=args.tangential_damping, **_data_options(args))
 
 
 def _cmd_ground(args) -> int:
@@ -220,7 +221,11 @@ def _add_perch(sub) -> None:
 
 def _add_ground(sub) -> None:
     from ..dynamics.actuation import ACTUATION_MODES
-    from ..dynamics.contact import FRICTION_LAWS, STIFFNESS_PRESETS_N_PER_M
+    from ..dynamics.contact import (
+        DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M,
+        FRICTION_LAWS,
+        STIFFNESS_PRESETS_N_PER_M,
+    )
     from ..model.urdf import FOOT_MODELS
     from ..simulate import INTEGRATOR_CHOICES
 
@@ -238,6 +243,11 @@ def _add_ground(sub) -> None:
                    help="toe friction: " + "; ".join(f"{k}: {v}" for k, v in FRICTION_LAWS.items()))
     s.add_argument("--mu", type=POSITIVE, default=1.0,
                    help="friction coefficient of --friction coulomb [-] (default 1)")
+    s.add_argument("--tangential-damping", type=NON_NEGATIVE,
+                   default=DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M, metavar="N_S_PER_M",
+                   help="the toes' friction damper c_t [N s/m] (default 1000, the paper's, used "
+                   "on its 1.42 kg guinea fowl; a bird of another mass gets a warning with the "
+                   "mass-scaled value)")
     s.add_argument("--actuation", choices=ACTUATION_MODES, default="kinematic",
                    help="leg joints follow the kinematics exactly (the paper's), by PD "
                    "tracking, or through series-elastic springs")

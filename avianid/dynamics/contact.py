@@ -55,6 +55,11 @@ STIFFNESS_PRESETS_N_PER_M: dict[str, float] = {
 DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M = 1.0e3
 """The paper's friction actuator damping [N s/m] (section 3)."""
 
+PAPER_BIRD_MASS_KG = 1.42
+"""Mass [kg] of the bird the paper used its contact constants on (the stiffness presets and
+:data:`DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M`): its guinea fowl (section 3, after Henry,
+Ellerby & Marsh 2005)."""
+
 FRICTION_LAWS: dict[str, str] = {
     "paper": "the paper's damper, f_t = -c_t v_t while the toe is below the surface (no limit)",
     "loaded": "the damper only while the normal force is positive",
@@ -92,11 +97,31 @@ def contact_stiffness(value: str | float) -> float:
 
 
 def ground_contact(stiffness: str | float = "firm", friction: str = "paper",
-                   mu: float = DEFAULT_FRICTION_COEFFICIENT) -> SpringDamperContact:
+                   mu: float = DEFAULT_FRICTION_COEFFICIENT,
+                   tangential_damping: float = DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M,
+                   ) -> SpringDamperContact:
     """The ground's contact law from a stiffness (preset or N/m), a friction law name
-    (:data:`FRICTION_LAWS`) and the Coulomb coefficient mu [-] (used by "coulomb")."""
+    (:data:`FRICTION_LAWS`), the Coulomb coefficient mu [-] (used by "coulomb") and the
+    friction damper's c_t [N s/m]."""
     return SpringDamperContact(stiffness_n_per_m=contact_stiffness(stiffness), friction=friction,
-                               friction_coefficient=mu)
+                               friction_coefficient=mu,
+                               tangential_damping_n_s_per_m=tangential_damping)
+
+
+def mass_scaled_contact(mass_kg: float, stiffness_n_per_m: float,
+                        tangential_damping_n_s_per_m: float,
+                        reference_mass_kg: float = PAPER_BIRD_MASS_KG) -> tuple[float, float]:
+    """(k, c_t) [N/m, N s/m] for a bird of ``mass_kg`` that give it the contact dynamics
+    (k, c_t) give a bird of ``reference_mass_kg`` with the same geometry and motion: both
+    scaled by the mass ratio.  With n contact points the toe springs' period
+    2 pi sqrt(m / (n k)), their damping ratio (critical damping c = 2 sqrt(k m / n) scales
+    with them), the friction damper's time m / (n c_t) and the static sinkage m g / (n k)
+    are then unchanged; with every mass and inertia scaled too, every acceleration is, so
+    a prescribed motion gives the same trajectory and the same forces per body weight."""
+    if not (mass_kg > 0 and reference_mass_kg > 0):
+        raise InputError("masses must be > 0 kg", field="mass_kg", value=mass_kg)
+    ratio = mass_kg / reference_mass_kg
+    return stiffness_n_per_m * ratio, tangential_damping_n_s_per_m * ratio
 
 
 def _unresolved_forces(penetration, penetration_rate, tangential_velocity):

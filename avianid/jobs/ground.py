@@ -20,6 +20,7 @@ import numpy as np
 
 from .._checks import in_range, non_negative, positive, work_bound
 from ..conventions import G
+from ..dynamics.contact import DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M, PAPER_BIRD_MASS_KG, mass_scaled_contact
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from ..simulate import SimulationSettings, simulate
@@ -208,6 +209,7 @@ class GroundOptions:
     friction: the toes' friction law, "paper" | "loaded" | "coulomb"
         (:data:`avianid.dynamics.contact.FRICTION_LAWS`).
     mu: the "coulomb" law's friction coefficient [-].
+    tangential_damping: the toes' friction damper c_t [N s/m] (the paper's 1000).
     interpolation: "cubic" or "quintic" for 'sampling: knots' files; None: the file's (cubic).
     force_plate: a force-plate record to compare (:mod:`avianid.jobs.force_plate`).
     force_plate_offset_s: its time offset [s]; None: estimated from F_y.
@@ -234,6 +236,7 @@ class GroundOptions:
     t_end_s: float | None = None
     friction: str = "paper"
     mu: float = 1.0
+    tangential_damping: float = DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M
     interpolation: str | None = None
     force_plate: str | Path | None = None
     force_plate_offset_s: float | None = None
@@ -259,6 +262,8 @@ class GroundOptions:
         if self.integrator is not None and self.integrator not in INTEGRATOR_CHOICES:
             raise UnknownNameError("integrator", str(self.integrator), INTEGRATOR_CHOICES)
         in_range(self.dt_s, "--dt (dt_s)", 1e-7, 1e-3, unit="s", advice="the paper's RK4 step is 1e-5 s")
+        in_range(self.tangential_damping, "--tangential-damping (tangential_damping)", 0.0, 1e7,
+                 unit="N s/m", advice="the paper's is 1000 N s/m")
         for value, option, check in (
                 (self.cutoff_hz, "--cutoff-hz (cutoff_hz)", positive),
                 (self.foot_stiffness, "foot_stiffness", positive),
@@ -313,6 +318,55 @@ def _named_for_the_options(fn, *a, **kw):
         if err.field not in FIELD_OF:
             raise
         raise InputError(err.message, field=FIELD_OF[err.field], value=err.value) from err
+
+
+CONTACT_MASS_RATIO_WARNING = 2.0
+"""A ground job warns when the bird's mass differs from the paper's guinea fowl's by more than
+this factor (either way) while it keeps the paper's contact constants (a stiffness preset,
+the paper's friction damper): :func:`contact_scale_warnings`."""
+
+
+def _three_digits(x: float) -> str:
+    """x to three significant digits, without an exponent below 1e6 (1465.2 -> '1470')."""
+    return f"{float(f'{x:.3g}'):g}" if x < 1e6 else f"{x:.3g}"
+
+
+def contact_scale_warnings(sim, stiffness, tangential_damping: float) -> list[str]:
+    """[a warning] when the paper's contact constants meet a bird of another scale, else [].
+
+    The stiffness presets and the friction damper (1000 N s/m) are the paper's, used on its
+    1.42 kg guinea fowl; on a bird ``CONTACT_MASS_RATIO_WARNING`` times lighter or heavier
+    they make another contact (relative to the bird's mass: the toe springs' period, the
+    friction damper's time).  The warning gives both and the constants that keep the paper's
+    contact dynamics (:func:`avianid.dynamics.contact.mass_scaled_contact`).
+    sim: the run's :class:`avianid.simulate.SimulationResult`; stiffness: the job's
+    (a preset name or N/m); tangential_damping: the job's [N s/m]."""
+    import math
+
+    m = sim.total_mass_kg
+    ratio = m / PAPER_BIRD_MASS_KG
+    preset_k = isinstance(stiffness, str)
+    paper_ct = tangential_damping == DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M
+    if not (preset_k or paper_ct) or 1.0 / CONTACT_MASS_RATIO_WARNING <= ratio <= CONTACT_MASS_RATIO_WARNING:
+        return []
+    law = sim.contact
+    k, ct = law.stiffness_n_per_m, law.tangential_damping_n_s_per_m
+    n = len(sim.contact_names)
+    k_s, ct_s = mass_scaled_contact(m, k, ct)
+    paper = ([f"the {stiffness} preset {k:g} N/m"] if preset_k else []) + (
+        [f"the friction damper {ct:g} N s/m"] if paper_ct else [])
+    fix = ([f"--stiffness {_three_digits(k_s)}"] if preset_k else []) + (
+        [f"--tangential-damping {_three_digits(ct_s)}"] if paper_ct else [])
+
+    def times(mass, k_, ct_):  # toe springs' period, friction damper's time [ms]
+        return f"{2e3 * math.pi * math.sqrt(mass / (n * k_)):.3g} ms, {1e3 * mass / (n * ct_):.3g} ms"
+
+    return [f"the contact constants are the paper's ({', '.join(paper)}), used on its "
+            f"{PAPER_BIRD_MASS_KG:g} kg guinea fowl; per kilogram of this {m:.3g} kg bird they are "
+            f"{1 / ratio:.3g} times the paper's (toe springs' period, friction damper's time: "
+            f"{times(m, k, ct)}; on the paper's bird {times(PAPER_BIRD_MASS_KG, k, ct)}). The "
+            f"paper's contact dynamics on this bird: {' '.join(fix)} (the constants x m / "
+            f"{PAPER_BIRD_MASS_KG:g} kg; job fields stiffness, tangential_damping)"]
 
 
 def _has_wings(bird: BirdModel) -> bool:
@@ -380,10 +434,12 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
                                   t_end_s=options.t_end_s)
     k = options.stiffness
     contact = k
-    if (options.friction, options.mu) != ("paper", 1.0):
+    if (options.friction, options.mu, options.tangential_damping) != (
+            "paper", 1.0, DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M):
         from ..dynamics.contact import ground_contact
 
-        contact = _named_for_the_options(ground_contact, k, options.friction, options.mu)
+        contact = _named_for_the_options(ground_contact, k, options.friction, options.mu,
+                                         options.tangential_damping)
     try:
         result = _named_for_the_options(run_ground, bird, motion, contact, settings, aero=aero, **extra)
     except InputError as err:
@@ -410,10 +466,12 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
             "friction": result.simulation.contact.friction,
             "mu": (result.simulation.contact.friction_coefficient
                    if result.simulation.contact.friction == "coulomb" else None),
+            "tangential_damping_n_s_per_m": result.simulation.contact.tangential_damping_n_s_per_m,
             "experimental_toe_off_time_s": toe_off, "model_options": opts.to_dict(),
             "allow_implausible": bird.morphology.allow_implausible,
             "morphology": bird.morphology.to_dict(), **result.summary}
     info["interpolation"] = trial.interpolation if trial is not None else None
+    info["warnings"] = contact_scale_warnings(result.simulation, k, options.tangential_damping)
     plate = None
     if options.force_plate is not None:
         from .force_plate import force_plate_comparison, ground_loads

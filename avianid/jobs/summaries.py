@@ -129,6 +129,8 @@ def format_ground(info: dict) -> str:
         add(f"  friction {info['friction']}{mu}; peak located at: {where}; peak |F_x| "
             f"{info.get('peak_horizontal_force_over_weight') or float('nan'):.1f} body weights; slip "
             + ", ".join(f"{k} {100 * v:.2f} %" for k, v in slips.items()))
+    for w in info.get("warnings") or ():
+        add(f"  warning: {w}")
     if info["actuation"] != "kinematic":
         add(f"  joints {info['actuation_setting']}: tracking error RMS "
             f"{info['tracking_rms_deg']:.3f} deg, max {info['tracking_max_deg']:.3f} deg")

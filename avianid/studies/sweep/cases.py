@@ -136,7 +136,8 @@ def ground_options(params: Mapping[str, Any]):
         foot_stiffness=params["foot_stiffness"] if articulated else None,
         foot_damping=params["foot_damping"] if articulated else None,
         aero=params["aerodynamics"], t_end_s=params["t_end_s"],
-        friction=params["friction"], mu=params["mu"])
+        friction=params["friction"], mu=params["mu"],
+        tangential_damping=params["tangential_damping"])
 
 
 def ground_case_result(params: Mapping[str, Any]):

@@ -240,6 +240,9 @@ _PARAMETER_LIST = (
               "mu times the normal force)", default="paper", choices=tuple(FRICTION_LAWS)),
     Parameter("mu", "float", ("ground",), "friction coefficient of the 'coulomb' law",
               default=1.0, positive=True, high=100.0),
+    Parameter("tangential_damping", "float", ("ground",),
+              "the toes' friction damper c_t (the paper's 1000, used on its 1.42 kg guinea "
+              "fowl)", default=1000.0, unit="N s/m", low=0.0, high=1e7),
     Parameter("dt", "float", ("ground",), "RK4 step", default=1e-5, unit="s",
               positive=True, high=1e-2),
     Parameter("t_end_s", "float", ("ground",),

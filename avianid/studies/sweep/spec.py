@@ -85,7 +85,7 @@ def canonical_json(obj) -> str:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
-IDENTITY_NEUTRAL: dict[str, Any] = {"allow_implausible": False}
+IDENTITY_NEUTRAL: dict[str, Any] = {"allow_implausible": False, "tangential_damping": 1000.0}
 """Parameters added after sweeps had been written, left out of a case's identity (its id
 and the comparison with a stored record) at these values: the cases of a sweep written
 before they existed keep their ids and resume."""
