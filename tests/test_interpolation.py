@@ -145,3 +145,56 @@ def test_cli_records_the_interpolation_used(tmp_path):
                          timeout=300)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["interpolation"] == "cubic"
+
+
+def _scipy_disagreement(kf):
+    """max |a_quintic - a_cubic| / max |a_cubic| per column, from scipy's own splines (the
+    not-a-knot cubic and make_interp_spline(k=5)) on the file's relative angles."""
+    from scipy.interpolate import CubicSpline, make_interp_spline
+
+    t, q = np.asarray(kf.t), kf.relative()
+    grid = np.linspace(t[0], t[-1], 20 * (len(t) - 1) + 1)
+    a_c = CubicSpline(t, q, bc_type="not-a-knot", axis=0)(grid, 2)
+    a_q = make_interp_spline(t, q, k=5, axis=0)(grid, 2)
+    return np.abs(a_q - a_c).max(0) / np.abs(a_c).max(0)
+
+
+@pytest.mark.parametrize("trial", ["diamond_dove_perch", "guinea_fowl_ground"])
+def test_acceleration_disagreement_of_sparse_knots_against_scipy(trial):
+    """The bundled reconstructions' knots (10-15, 10-26 ms apart): the two interpolants'
+    accelerations differ by 70-360 % of the peak (measured), as scipy's splines say to 1e-6."""
+    from avianid.kinematics.interpolants import acceleration_disagreement
+
+    kf = read_kinematics(trial_path(trial))
+    got = acceleration_disagreement(kf)
+    want = _scipy_disagreement(kf)
+    np.testing.assert_allclose([got[n] for n in kf.joint_names], want, rtol=1e-6)
+    assert min(want) > 0.5
+
+
+def test_quintic_through_sparse_knots_is_warned_dense_exact_samples_not(tmp_path):
+    from avianid.jobs.perch import PerchOptions, perch_job
+    from avianid.kinematics.interpolants import QUINTIC_DISAGREEMENT_WARNING, acceleration_disagreement
+
+    dense = _file(tmp_path, "quintic")
+    worst = max(acceleration_disagreement(read_kinematics(dense)).values())
+    assert worst < 0.05 * QUINTIC_DISAGREEMENT_WARNING  # 1 kHz exact sinusoids: 1.3e-3 (the ends)
+    from avianid.kinematics.interpolants import quintic_warnings
+    from avianid.kinematics.trials import load_trial
+
+    trial = load_trial(dense, wings=False)
+    assert trial.interpolation == "quintic" and quintic_warnings(trial) == []
+    info = perch_job(PerchOptions(interpolation="quintic", model=_no_wings())).info
+    (w,) = info["warnings"]
+    kf = read_kinematics(trial_path("diamond_dove_perch"))
+    d = _scipy_disagreement(kf)
+    joint = kf.joint_names[int(np.argmax(d))]
+    assert f"up to {100 * d.max():.0f} % of their peak ({joint})" in w
+    assert f"these {len(kf.t)} knots" in w
+    assert perch_job(PerchOptions(model=_no_wings())).info["warnings"] == []  # the cubic: none
+
+
+def _no_wings():
+    from avianid.jobs.inputs import ModelOptions
+
+    return ModelOptions(wings=False)

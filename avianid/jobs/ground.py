@@ -21,6 +21,7 @@ import numpy as np
 from .._checks import in_range, non_negative, positive, work_bound
 from ..conventions import G
 from ..dynamics.contact import DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M, PAPER_BIRD_MASS_KG, mass_scaled_contact
+from ..kinematics.interpolants import quintic_warnings
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from ..simulate import SimulationSettings, simulate
@@ -471,7 +472,8 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
             "allow_implausible": bird.morphology.allow_implausible,
             "morphology": bird.morphology.to_dict(), **result.summary}
     info["interpolation"] = trial.interpolation if trial is not None else None
-    info["warnings"] = contact_scale_warnings(result.simulation, k, options.tangential_damping)
+    info["warnings"] = (contact_scale_warnings(result.simulation, k, options.tangential_damping)
+                        + (quintic_warnings(trial) if trial is not None else []))
     plate = None
     if options.force_plate is not None:
         from .force_plate import force_plate_comparison, ground_loads

@@ -22,6 +22,7 @@ from .. import stability
 from .._checks import finite, in_range, positive, work_bound
 from ..dynamics.inverse import Reactions, support_reactions
 from ..errors import InputError
+from ..kinematics.interpolants import quintic_warnings
 from ..model.bird import BirdModel
 from ..model.morphology import Morphology
 from .force_plate import ForcePlateComparison, check_force_plate_options, force_plate_comparison, perch_loads
@@ -272,6 +273,7 @@ def perch_job(options: PerchOptions = PerchOptions()) -> PerchJob:
         info["wing_effect_peak_grip_torque"] = (s["peak_grip_torque_normalised"]
                                                 / sn["peak_grip_torque_normalised"] - 1)
     info["interpolation"] = trial.interpolation
+    info["warnings"] = quintic_warnings(trial)
     plate = None
     if options.force_plate is not None:
         plate = force_plate_comparison(options.force_plate, perch_loads(result.reactions, VALID_T_OVER_T),

@@ -22,6 +22,10 @@ def _force_plate_line(info: dict) -> list[str]:
         f"  force plate warning: {w}" for w in fp.get("warnings", ())]
 
 
+def _warning_lines(info: dict) -> list[str]:
+    return [f"  warning: {w}" for w in info.get("warnings") or ()]
+
+
 def _wings_line(info: dict) -> str:
     if "wings" not in info:
         return "  wings: not recorded"
@@ -86,6 +90,7 @@ def format_perch(info: dict) -> str:
     if "wing_effect_peak_vertical_force" in info:
         add(f"  wings: peak F_y {100 * info['wing_effect_peak_vertical_force']:+.1f} %, "
             f"peak torque {100 * info['wing_effect_peak_grip_torque']:+.1f} %")
+    lines += _warning_lines(info)
     lines += _force_plate_line(info)
     return "\n".join(lines)
 
@@ -129,8 +134,7 @@ def format_ground(info: dict) -> str:
         add(f"  friction {info['friction']}{mu}; peak located at: {where}; peak |F_x| "
             f"{info.get('peak_horizontal_force_over_weight') or float('nan'):.1f} body weights; slip "
             + ", ".join(f"{k} {100 * v:.2f} %" for k, v in slips.items()))
-    for w in info.get("warnings") or ():
-        add(f"  warning: {w}")
+    lines += _warning_lines(info)
     if info["actuation"] != "kinematic":
         add(f"  joints {info['actuation_setting']}: tracking error RMS "
             f"{info['tracking_rms_deg']:.3f} deg, max {info['tracking_max_deg']:.3f} deg")
