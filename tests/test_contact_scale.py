@@ -61,9 +61,9 @@ def dove_ground_file(tmp_path_factory):
     return path
 
 
-def _dove(path, **kw):
+def _dove(path, foot="rigid", **kw):
     opts = GroundOptions(kinematics=path, integrator="adaptive", t_end_s=0.02, **kw)
-    return ground_job(replace(opts, model=replace(opts.model, wings=False))).info
+    return ground_job(replace(opts, model=replace(opts.model, wings=False, foot=foot))).info
 
 
 def test_a_light_bird_on_the_paper_constants_is_warned_with_the_scaled_ones(dove_ground_file):
@@ -103,3 +103,18 @@ def test_cli_tangential_damping_and_the_warning(dove_ground_file):
     assert r.returncode == 0 and "  warning: the contact constants are the paper's" in r.stdout
     r = run_cli("ground", "--tangential-damping", "-5")
     assert r.returncode != 0 and "--tangential-damping" in r.stderr
+
+
+def test_the_warning_without_a_damper_and_on_the_articulated_foot(dove_ground_file):
+    """c_t = 0 (no friction damper) names no damper time; the articulated foot's three
+    contact points give its springs' period 2 pi sqrt(m / (3 k)), and a dynamic run's
+    warning names the joints' constants."""
+    (w,) = _dove(dove_ground_file, tangential_damping=0.0)["warnings"]
+    assert "no damper" in w and "--stiffness 1460" in w and "--tangential-damping" not in w
+    info = _dove(dove_ground_file, foot="articulated")
+    (w,) = info["warnings"]
+    m = info["morphology"]["mass_kg"]
+    assert "on its 3 contact points" in w
+    assert f"{2e3 * math.pi * math.sqrt(m / 1.2e5):.3g} ms, {1e3 * m / 3e3:.3g} ms" in w
+    assert "joints' gains" in w and "foot's joint stiffness" in w
+    assert "dynamic run" not in _dove(dove_ground_file)["warnings"][0]

@@ -332,14 +332,17 @@ def _three_digits(x: float) -> str:
     return f"{float(f'{x:.3g}'):g}" if x < 1e6 else f"{x:.3g}"
 
 
-def contact_scale_warnings(sim, stiffness, tangential_damping: float) -> list[str]:
+def contact_scale_warnings(sim, stiffness, tangential_damping: float, *,
+                           dynamic: bool = False) -> list[str]:
     """[a warning] when the paper's contact constants meet a bird of another scale, else [].
 
     The stiffness presets and the friction damper (1000 N s/m) are the paper's, used on its
     1.42 kg guinea fowl; on a bird ``CONTACT_MASS_RATIO_WARNING`` times lighter or heavier
     they make another contact (relative to the bird's mass: the toe springs' period, the
     friction damper's time).  The warning gives both and the constants that keep the paper's
-    contact dynamics (:func:`avianid.dynamics.contact.mass_scaled_contact`).
+    contact dynamics (:func:`avianid.dynamics.contact.mass_scaled_contact`); ``dynamic`` (a
+    run with driven or passive joints, or aerodynamics): it adds that the joints' constants
+    need the same factor and that aerodynamic forces do not scale so.
     sim: the run's :class:`avianid.simulate.SimulationResult`; stiffness: the job's
     (a preset name or N/m); tangential_damping: the job's [N s/m]."""
     import math
@@ -360,14 +363,19 @@ def contact_scale_warnings(sim, stiffness, tangential_damping: float) -> list[st
         [f"--tangential-damping {_three_digits(ct_s)}"] if paper_ct else [])
 
     def times(mass, k_, ct_):  # toe springs' period, friction damper's time [ms]
-        return f"{2e3 * math.pi * math.sqrt(mass / (n * k_)):.3g} ms, {1e3 * mass / (n * ct_):.3g} ms"
+        damper = f"{1e3 * mass / (n * ct_):.3g} ms" if ct_ > 0.0 else "no damper"
+        return f"{2e3 * math.pi * math.sqrt(mass / (n * k_)):.3g} ms, {damper}"
 
+    joints = ("; in this dynamic run the joints' gains, rotor inertia and the articulated "
+              "foot's joint stiffness and damping need the same factor, and aerodynamic forces "
+              "do not scale so" if dynamic else "")
     return [f"the contact constants are the paper's ({', '.join(paper)}), used on its "
             f"{PAPER_BIRD_MASS_KG:g} kg guinea fowl; per kilogram of this {m:.3g} kg bird they are "
-            f"{1 / ratio:.3g} times the paper's (toe springs' period, friction damper's time: "
-            f"{times(m, k, ct)}; on the paper's bird {times(PAPER_BIRD_MASS_KG, k, ct)}). The "
-            f"paper's contact dynamics on this bird: {' '.join(fix)} (the constants x m / "
-            f"{PAPER_BIRD_MASS_KG:g} kg; job fields stiffness, tangential_damping)"]
+            f"{1 / ratio:.3g} times the paper's (toe springs' period, friction damper's time on "
+            f"its {n} contact points: {times(m, k, ct)}; at {PAPER_BIRD_MASS_KG:g} kg "
+            f"{times(PAPER_BIRD_MASS_KG, k, ct)}). The paper's contact dynamics on this bird: "
+            f"{' '.join(fix)} (the constants x m / {PAPER_BIRD_MASS_KG:g} kg; job fields "
+            f"stiffness, tangential_damping){joints}"]
 
 
 def _has_wings(bird: BirdModel) -> bool:
@@ -472,7 +480,8 @@ def ground_job(options: GroundOptions = GroundOptions(), *, motion=None, bird=No
             "allow_implausible": bird.morphology.allow_implausible,
             "morphology": bird.morphology.to_dict(), **result.summary}
     info["interpolation"] = trial.interpolation if trial is not None else None
-    info["warnings"] = (contact_scale_warnings(result.simulation, k, options.tangential_damping)
+    info["warnings"] = (contact_scale_warnings(result.simulation, k, options.tangential_damping,
+                                               dynamic=options.dynamic)
                         + (quintic_warnings(trial) if trial is not None else []))
     plate = None
     if options.force_plate is not None:
