@@ -17,6 +17,7 @@ from ..conventions import ROOT_COORDINATES, G
 from ..dynamics.contact import ContactLaw, forces_on_floats
 from .centroidal import _Engine, _make_dynamics, _make_dynamics_two_fixed, _Prescribed
 from .monitor import start_run
+from .planar_centroidal import world_com
 from .result import assemble_result, ground_wrench
 from .switching import watch_fixed_step
 from .tables import lerp_geometry
@@ -131,11 +132,7 @@ class _CentroidalRun:
         pos = np.stack([np.stack([bcast(a[0], (n,)), bcast(a[1], (n,))], -1) for a in aux], 1)
         force = np.stack([np.stack([bcast(a[3], (n,)), bcast(a[4], (n,))], -1) for a in aux], 1)
         grf, moment, cop, ang = ground_wrench(pos, force, eng.mass, self.settings.min_force_over_weight)
-        C, Sn = np.cos(th), np.sin(th)
-        cx, cy, cdx, cdy = p[0], p[1], p[2], p[3]
-        cwx, cwy = C * cx - Sn * cy, Sn * cx + C * cy
-        com = np.stack([x + cwx, y + cwy], -1)
-        com_v = np.stack([vx - w * cwy + C * cdx - Sn * cdy, vy + w * cwx + Sn * cdx + C * cdy], -1)
+        com, com_v = world_com(x, y, th, vx, vy, w, pre.p[:, 0:2], pre.p[:, 2:4])
         com_a = grf / eng.mass + np.array([0.0, -G])
         q = np.concatenate([S[:, :3], pre.qj], axis=1)
         v = np.concatenate([S[:, 3:], pre.vj], axis=1)

@@ -16,7 +16,7 @@ from .events_root import switch_parameters
 from .monitor import start_run
 from .multibody import _Dynamic
 from .multibody_jacobian import analytic_jacobian
-from .planar_centroidal import planar_centroidal, planar_tree
+from .planar_centroidal import planar_centroidal, planar_tree, world_com
 from .result import assemble_result, ground_wrench
 
 
@@ -177,16 +177,10 @@ class _MultibodyRun:
                 com[k], com_v[k], body[k], _ = self._kinematics_at(Q[k], V[k])
             return com, com_v, body
         P, fr = planar_centroidal(tree, Q[:, 3:], V[:, 3:], np.zeros_like(Q[:, 3:]))
-        th, w = Q[:, 2], V[:, 2]
-        C, S = np.cos(th), np.sin(th)
-        cx = C * P[:, 0] - S * P[:, 1]
-        cy = S * P[:, 0] + C * P[:, 1]
-        com = np.stack((Q[:, 0] + cx, Q[:, 1] + cy), axis=1)
-        com_v = np.stack((V[:, 0] - w * cy + C * P[:, 2] - S * P[:, 3],
-                          V[:, 1] + w * cx + S * P[:, 2] + C * P[:, 3]), axis=1)
+        com, com_v = world_com(*Q[:, :3].T, *V[:, :3].T, P[:, 0:2], P[:, 2:4])
         if dyn.body_id is None:
             return com, com_v, np.full(n, math.nan)
-        a = th + fr[:, 0, 4]
+        a = Q[:, 2] + fr[:, 0, 4]
         return com, com_v, np.arctan2(np.sin(a), np.cos(a))
 
     def _samples(self, S, QR, VR, AR):

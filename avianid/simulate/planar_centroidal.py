@@ -114,6 +114,19 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a.real * b.imag - a.imag * b.real
 
 
+def world_com(x, y, th, vx, vy, w, c: np.ndarray, cd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The whole-body CoM and its velocity in the world, (n, 2) each, from the root's state
+    (x, y, theta) and rates (n,) and the CoM in the root frame ``c`` and its rate there
+    ``cd`` (n, 2; :func:`planar_centroidal`'s first four columns):
+    G = r + R(theta) c, G' = r' + omega z x R c + R c'."""
+    C, S = np.cos(th), np.sin(th)
+    cx, cy, cdx, cdy = c[:, 0], c[:, 1], cd[:, 0], cd[:, 1]
+    cwx, cwy = C * cx - S * cy, S * cx + C * cy
+    com = np.stack([x + cwx, y + cwy], -1)
+    com_v = np.stack([vx - w * cwy + C * cdx - S * cdy, vy + w * cwx + S * cdx + C * cdy], -1)
+    return com, com_v
+
+
 def planar_centroidal(tree: PlanarTree, qj: np.ndarray, vj: np.ndarray, aj: np.ndarray):
     """(p (n, 10), frames (n, n_frames, 6)) at n nodes of the joint motion qj, vj, aj
     (n, n_joints) [rad, rad/s, rad/s^2], the root at rest at the origin.

@@ -16,7 +16,7 @@ from typing import Any
 
 from ..._paths import KINEMATICS_DIR
 from ...dynamics.actuation import ACTUATION_MODES
-from ...dynamics.contact import FRICTION_LAWS
+from ...dynamics.contact import DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M, FRICTION_LAWS
 from ...errors import AvianidError, InputError, UnknownNameError
 from ...kinematics.synthetic import SYNTHETIC
 from ...model.urdf import FOOT_MODELS
@@ -242,7 +242,8 @@ _PARAMETER_LIST = (
               default=1.0, positive=True, high=100.0),
     Parameter("tangential_damping", "float", ("ground",),
               "the toes' friction damper c_t (the paper's 1000, used on its 1.42 kg guinea "
-              "fowl)", default=1000.0, unit="N s/m", low=0.0, high=1e7),
+              "fowl)", default=DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M, unit="N s/m", low=0.0,
+              high=1e7),
     Parameter("dt", "float", ("ground",), "RK4 step", default=1e-5, unit="s",
               positive=True, high=1e-2),
     Parameter("t_end_s", "float", ("ground",),

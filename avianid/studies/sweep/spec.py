@@ -48,6 +48,7 @@ from typing import Any
 
 from ..._files import path_exists, read_bytes, read_text
 from ..._paths import SWEEPS_DIR
+from ...dynamics.contact import DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M
 from ...errors import InputError, UnknownNameError
 from ...kinematics.synthetic import SYNTHETIC
 from .parameters import JOB_NAMES, PARAMETERS, job_parameters, kinematics_file
@@ -85,7 +86,8 @@ def canonical_json(obj) -> str:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
-IDENTITY_NEUTRAL: dict[str, Any] = {"allow_implausible": False, "tangential_damping": 1000.0}
+IDENTITY_NEUTRAL: dict[str, Any] = {"allow_implausible": False,
+                                    "tangential_damping": DEFAULT_TANGENTIAL_DAMPING_N_S_PER_M}
 """Parameters added after sweeps had been written, left out of a case's identity (its id
 and the comparison with a stored record) at these values: the cases of a sweep written
 before they existed keep their ids and resume."""
